@@ -1,0 +1,780 @@
+//! Lattice ↔ SI unit conversion: [`UnitConverter`].
+//!
+//! # Mapping (physics.md §2.1)
+//!
+//! The inputs are the physical channel width `H` \[m\], the kinematic viscosity `ν` \[m²/s\], the centre-line
+//! velocity `u_max` \[m/s\], the fluid density `ρ` \[kg/m³\], the number of lattice spacings across the channel
+//! `N_H = H/Δx`, and one of three lattice choices ([`LatticeChoice`]):
+//!
+//! | choice | given | derived |
+//! | --- | --- | --- |
+//! | `Tau` | `τ` | `ν_lu = (τ − ½)/3`, `Re_sim = Re = u_max H/ν`, `u_lu = Re ν_lu / N_H` |
+//! | `TauAndReynolds` | `τ`, `Re_sim` | `ν_lu = (τ − ½)/3`, `u_lu = Re_sim ν_lu / N_H` |
+//! | `VelocityAndReynolds` | `u_lu`, `Re_sim` | `ν_lu = u_lu N_H / Re_sim`, `τ = 3 ν_lu + ½` |
+//!
+//! Then `Δx = H/N_H`, `Δt = u_lu Δx / u_max` (so the advective time `H/u_max` is `N_H/u_lu` steps exactly) and
+//! the lattice Mach number `Ma = u_lu/c_s = √3 u_lu`. When `Re_sim = Re` this is exactly physics.md §2.1's
+//! `Δt = ν_lu Δx²/ν` (the first table row of the tests checks it).
+//!
+//! # Raising the simulated Reynolds number
+//!
+//! At the seed's `Re = 10⁻²` the default scene needs ~10⁷ steps (physics.md §2.1 table). Choosing `Re_sim > Re`
+//! keeps the flow in the creeping regime for `Re_sim ≪ 1` while shortening the run by `Re_sim/Re`. The fluid then
+//! carries an *effective* viscosity `ν_eff = u_max H / Re_sim`; the converter keeps the advective time scale exact
+//! and scales every force-like quantity with the **viscous scale** `μ u_max = ρ ν u_max` (physical `ν`), which
+//! leaves fixed, independently of `N_H` and `Re_sim`:
+//!
+//! - the capillary number `Ca = ρ ν u_max / k_s` ([`UnitConverter::membrane_stiffness_from_ca`]);
+//! - the bond stiffness relative to the viscous scale, `σ/(ρ ν u_max) = σ̃ / Re` with the seed's
+//!   `σ̃ = σ H/(ρ ν²)` evaluated with the *physical* viscosity ([`UnitConverter::bond_stiffness_from_sigma_tilde`]);
+//! - kinetic rates times `H/u_max` ([`UnitConverter::rate_to_lattice`]).
+//!
+//! The stiffness scale is `C_k = ρ ν u_max / (ρ_lu ν_lu u_lu)` \[N/m per lattice unit\] with `ρ_lu = 1`; force is
+//! `C_k Δx` \[N\], pressure `C_k/Δx` \[Pa\], energy `C_k Δx²` \[J\] (2D quantities in the seed's convention, where
+//! the force unit `ρν²` has units of N, physics.md §1.2). For `Re_sim = Re`, `C_k/Δx = ρ (Δx/Δt)²`, the usual
+//! LBM pressure scale.
+//!
+//! # Limits
+//!
+//! [`UnitConverter::new`] rejects non-positive or non-finite inputs, `τ ≤ ½` (zero or negative viscosity) and a
+//! lattice Mach number above [`DEFAULT_MACH_LIMIT`] (0.1, so compressibility errors `O(Ma²)` stay ≲ 1 %); use
+//! [`UnitConverter::with_mach_limit`] to choose another bound.
+//!
+//! # Example
+//!
+//! ```
+//! use lbm_core::units::{LatticeChoice, PhysicalScales, UnitConverter};
+//! // physics.md §2.1, row N_H = 75, τ = 1
+//! let conv = UnitConverter::new(PhysicalScales::seed(), 75, LatticeChoice::Tau { tau: 1.0 }).unwrap();
+//! assert!((conv.u_max() - 2.222e-5).abs() < 1e-8);
+//! assert!((conv.dt() - 1.389e-9).abs() < 1e-12);
+//! let k_s = conv.membrane_stiffness_from_ca(1e-3).unwrap();
+//! assert!((k_s - 3.70e-3).abs() < 1e-5);
+//! ```
+
+/// Default upper bound on the lattice Mach number `Ma = √3 u_lu` accepted by [`UnitConverter::new`].
+///
+/// 0.1 keeps the `O(Ma²)` compressibility error of the weakly compressible LBM near 1 % (Krüger et al. 2017,
+/// *The Lattice Boltzmann Method*, §7.3 [literature]).
+pub const DEFAULT_MACH_LIMIT: f64 = 0.1;
+
+/// Lattice speed of sound `c_s = 1/√3` (D2Q9, lattice units).
+const CS: f64 = 0.577_350_269_189_625_8;
+
+/// Errors of the unit conversion; each names the parameter, its value and the accepted range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum UnitsError {
+    /// An input must be finite and strictly positive.
+    #[error("{name} = {value}: must be finite and > 0")]
+    NonPositive {
+        /// Parameter name (e.g. `"phys_nu"`).
+        name: &'static str,
+        /// Offending value.
+        value: f64,
+    },
+    /// The BGK relaxation time must exceed ½ (ν_lu = (τ − ½)/3 > 0).
+    #[error(
+        "relaxation time tau = {tau}: must be > 0.5 (lattice viscosity (tau - 1/2)/3 must be positive)"
+    )]
+    TauTooSmall {
+        /// Offending (possibly derived) relaxation time.
+        tau: f64,
+    },
+    /// The lattice Mach number `√3 u_lu` exceeds the limit.
+    #[error(
+        "lattice Mach number {mach:.4} (u_max,lu = {u_lattice:.4e}) exceeds the limit {limit}: \
+         lower the simulated Reynolds number or tau, or raise N_H"
+    )]
+    MachTooHigh {
+        /// Lattice Mach number.
+        mach: f64,
+        /// Accepted upper bound.
+        limit: f64,
+        /// Lattice centre-line velocity that produced it.
+        u_lattice: f64,
+    },
+}
+
+fn positive(name: &'static str, value: f64) -> Result<f64, UnitsError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(UnitsError::NonPositive { name, value })
+    }
+}
+
+/// Physical reference scales of the channel flow (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PhysicalScales {
+    /// Channel width `H` \[m\].
+    pub phys_length: f64,
+    /// Kinematic viscosity `ν` \[m²/s\].
+    pub phys_nu: f64,
+    /// Centre-line (maximum) velocity `u_max` \[m/s\].
+    pub phys_u_max: f64,
+    /// Fluid density `ρ` \[kg/m³\].
+    pub phys_rho: f64,
+}
+
+impl PhysicalScales {
+    /// The seed's channel (physics.md §1.1): `H = 7.5 µm`, `ν = 1.2·10⁻⁶ m²/s`, `u_max = 1.6 mm/s`,
+    /// `ρ = 10³ kg/m³`, hence `Re = 10⁻²`.
+    pub fn seed() -> Self {
+        Self {
+            phys_length: 7.5e-6,
+            phys_nu: 1.2e-6,
+            phys_u_max: 1.6e-3,
+            phys_rho: 1.0e3,
+        }
+    }
+
+    /// Physical Reynolds number `Re = u_max H / ν` \[–\].
+    pub fn reynolds(&self) -> f64 {
+        self.phys_u_max * self.phys_length / self.phys_nu
+    }
+}
+
+/// How the lattice viscosity and velocity are chosen (physics.md §2.1; see the module doc).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum LatticeChoice {
+    /// Given relaxation time `τ`; the simulated Reynolds number equals the physical one.
+    Tau {
+        /// BGK relaxation time \[lattice time steps\], > ½.
+        tau: f64,
+    },
+    /// Given `τ` and a simulated Reynolds number: `u_lu = Re_sim (τ − ½)/(3 N_H)`.
+    TauAndReynolds {
+        /// BGK relaxation time, > ½.
+        tau: f64,
+        /// Simulated Reynolds number `Re_sim = u_lu N_H / ν_lu` \[–\].
+        reynolds: f64,
+    },
+    /// Given lattice centre-line velocity and simulated Reynolds number: `τ = 3 u_lu N_H/Re_sim + ½`.
+    VelocityAndReynolds {
+        /// Lattice centre-line velocity `u_max,lu` \[Δx/Δt\].
+        u_max: f64,
+        /// Simulated Reynolds number \[–\].
+        reynolds: f64,
+    },
+}
+
+/// Converter between SI quantities and lattice units (`Δx = Δt = 1`, `ρ_0 = 1`), physics.md §2.1.
+///
+/// Construct with [`UnitConverter::new`]; all conversion methods are pure and cheap. Methods named
+/// `*_to_lattice` divide by the scale, `*_to_physical` multiply by it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct UnitConverter {
+    scales: PhysicalScales,
+    n_h: usize,
+    tau: f64,
+    nu: f64,
+    u_max: f64,
+    reynolds: f64,
+    dx: f64,
+    dt: f64,
+    mach_limit: f64,
+}
+
+impl UnitConverter {
+    /// Builds the converter with the default Mach limit [`DEFAULT_MACH_LIMIT`].
+    ///
+    /// `n_h` is the number of lattice spacings across the channel, `N_H = H/Δx` (a channel of `N_H + 1` nodes
+    /// with on-node walls).
+    ///
+    /// # Errors
+    /// [`UnitsError::NonPositive`] for a non-positive or non-finite input (including `n_h = 0`),
+    /// [`UnitsError::TauTooSmall`] for `τ ≤ ½` (given or derived), [`UnitsError::MachTooHigh`] if `√3 u_lu > 0.1`.
+    pub fn new(
+        scales: PhysicalScales,
+        n_h: usize,
+        choice: LatticeChoice,
+    ) -> Result<Self, UnitsError> {
+        Self::with_mach_limit(scales, n_h, choice, DEFAULT_MACH_LIMIT)
+    }
+
+    /// As [`UnitConverter::new`] with an explicit upper bound `mach_limit` on `√3 u_lu` (must be in (0, 1]).
+    ///
+    /// # Errors
+    /// As [`UnitConverter::new`]; `mach_limit` outside (0, 1] gives [`UnitsError::NonPositive`]
+    /// (`name = "mach_limit"`).
+    pub fn with_mach_limit(
+        scales: PhysicalScales,
+        n_h: usize,
+        choice: LatticeChoice,
+        mach_limit: f64,
+    ) -> Result<Self, UnitsError> {
+        positive("phys_length", scales.phys_length)?;
+        positive("phys_nu", scales.phys_nu)?;
+        positive("phys_u_max", scales.phys_u_max)?;
+        positive("phys_rho", scales.phys_rho)?;
+        if n_h == 0 {
+            return Err(UnitsError::NonPositive {
+                name: "n_h",
+                value: 0.0,
+            });
+        }
+        if !(mach_limit.is_finite() && mach_limit > 0.0 && mach_limit <= 1.0) {
+            return Err(UnitsError::NonPositive {
+                name: "mach_limit",
+                value: mach_limit,
+            });
+        }
+        let n = n_h as f64;
+        let check_tau = |tau: f64| -> Result<f64, UnitsError> {
+            if !tau.is_finite() {
+                return Err(UnitsError::NonPositive {
+                    name: "tau",
+                    value: tau,
+                });
+            }
+            if tau <= 0.5 {
+                return Err(UnitsError::TauTooSmall { tau });
+            }
+            Ok(tau)
+        };
+        let (tau, nu, u_max, reynolds) = match choice {
+            LatticeChoice::Tau { tau } => {
+                let tau = check_tau(tau)?;
+                let nu = (tau - 0.5) / 3.0;
+                let re = scales.reynolds();
+                (tau, nu, re * nu / n, re)
+            }
+            LatticeChoice::TauAndReynolds { tau, reynolds } => {
+                let tau = check_tau(tau)?;
+                let re = positive("simulated_re", reynolds)?;
+                let nu = (tau - 0.5) / 3.0;
+                (tau, nu, re * nu / n, re)
+            }
+            LatticeChoice::VelocityAndReynolds { u_max, reynolds } => {
+                let u = positive("u_max_lattice", u_max)?;
+                let re = positive("simulated_re", reynolds)?;
+                let nu = u * n / re;
+                let tau = check_tau(3.0 * nu + 0.5)?;
+                (tau, nu, u, re)
+            }
+        };
+        let mach = u_max / CS;
+        if mach > mach_limit {
+            return Err(UnitsError::MachTooHigh {
+                mach,
+                limit: mach_limit,
+                u_lattice: u_max,
+            });
+        }
+        let dx = scales.phys_length / n;
+        let dt = u_max * dx / scales.phys_u_max;
+        Ok(Self {
+            scales,
+            n_h,
+            tau,
+            nu,
+            u_max,
+            reynolds,
+            dx,
+            dt,
+            mach_limit,
+        })
+    }
+
+    // ---------------------------------------------------------------- accessors
+
+    /// Physical reference scales the converter was built from.
+    pub fn scales(&self) -> PhysicalScales {
+        self.scales
+    }
+    /// Lattice spacings across the channel, `N_H = H/Δx`.
+    pub fn n_h(&self) -> usize {
+        self.n_h
+    }
+    /// BGK relaxation time `τ` \[lattice steps\].
+    pub fn tau(&self) -> f64 {
+        self.tau
+    }
+    /// Lattice kinematic viscosity `ν_lu = (τ − ½)/3`.
+    pub fn nu(&self) -> f64 {
+        self.nu
+    }
+    /// Lattice centre-line velocity `u_max,lu` \[Δx/Δt\].
+    pub fn u_max(&self) -> f64 {
+        self.u_max
+    }
+    /// Lattice Mach number `Ma = √3 u_max,lu` \[–\].
+    pub fn mach(&self) -> f64 {
+        self.u_max / CS
+    }
+    /// Mach limit this converter was checked against.
+    pub fn mach_limit(&self) -> f64 {
+        self.mach_limit
+    }
+    /// Simulated Reynolds number `Re_sim = u_lu N_H / ν_lu` \[–\].
+    pub fn simulated_reynolds(&self) -> f64 {
+        self.reynolds
+    }
+    /// Physical Reynolds number `u_max H/ν` \[–\].
+    pub fn physical_reynolds(&self) -> f64 {
+        self.scales.reynolds()
+    }
+    /// Lattice spacing `Δx = H/N_H` \[m\].
+    pub fn dx(&self) -> f64 {
+        self.dx
+    }
+    /// Time step `Δt = u_lu Δx / u_max` \[s\] (`= ν_lu Δx²/ν` when `Re_sim = Re`).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// Stiffness scale `C_k = ρ ν u_max / ν_lu u_lu` \[N/m per lattice unit\] (viscous scale, module doc).
+    pub fn stiffness_scale(&self) -> f64 {
+        self.scales.phys_rho * self.scales.phys_nu * self.scales.phys_u_max / (self.nu * self.u_max)
+    }
+
+    // ---------------------------------------------------------------- time
+
+    /// Number of lattice steps spanning the advective time `t* = t u_max/H`: `t* N_H / u_lu` (not rounded).
+    pub fn steps_for_convective_time(&self, t_star: f64) -> f64 {
+        t_star * self.n_h as f64 / self.u_max
+    }
+    /// Advective time `t* = t u_max / H` reached after `steps` lattice steps.
+    pub fn convective_time(&self, steps: f64) -> f64 {
+        steps * self.u_max / self.n_h as f64
+    }
+
+    // ---------------------------------------------------------------- kinematics
+
+    /// Length: `x_lu = x/Δx` (x in m).
+    pub fn length_to_lattice(&self, x: f64) -> f64 {
+        x / self.dx
+    }
+    /// Length: `x = x_lu Δx` \[m\].
+    pub fn length_to_physical(&self, x: f64) -> f64 {
+        x * self.dx
+    }
+    /// Time: `t_lu = t/Δt` (t in s).
+    pub fn time_to_lattice(&self, t: f64) -> f64 {
+        t / self.dt
+    }
+    /// Time: `t = t_lu Δt` \[s\].
+    pub fn time_to_physical(&self, t: f64) -> f64 {
+        t * self.dt
+    }
+    /// Velocity: `u_lu = u Δt/Δx` (u in m/s).
+    pub fn velocity_to_lattice(&self, u: f64) -> f64 {
+        u * self.dt / self.dx
+    }
+    /// Velocity: `u = u_lu Δx/Δt` \[m/s\].
+    pub fn velocity_to_physical(&self, u: f64) -> f64 {
+        u * self.dx / self.dt
+    }
+    /// Rate (e.g. a kinetic constant): `k_lu = k Δt` (k in 1/s); keeps `k H/u_max` fixed.
+    pub fn rate_to_lattice(&self, k: f64) -> f64 {
+        k * self.dt
+    }
+    /// Rate: `k = k_lu/Δt` \[1/s\].
+    pub fn rate_to_physical(&self, k: f64) -> f64 {
+        k / self.dt
+    }
+    /// Density: `ρ_lu = ρ_body/ρ_fluid` (ρ in kg/m³).
+    pub fn density_to_lattice(&self, rho: f64) -> f64 {
+        rho / self.scales.phys_rho
+    }
+    /// Density: `ρ = ρ_lu ρ_fluid` \[kg/m³\].
+    pub fn density_to_physical(&self, rho: f64) -> f64 {
+        rho * self.scales.phys_rho
+    }
+
+    // ---------------------------------------------------------------- dynamics (viscous scale)
+
+    /// Stiffness or force per length: `k_lu = k / C_k` (k in N/m).
+    pub fn stiffness_to_lattice(&self, k: f64) -> f64 {
+        k / self.stiffness_scale()
+    }
+    /// Stiffness or force per length: `k = k_lu C_k` \[N/m\].
+    pub fn stiffness_to_physical(&self, k: f64) -> f64 {
+        k * self.stiffness_scale()
+    }
+    /// Force per length (e.g. tension): same scale as stiffness, \[N/m\] → lu.
+    pub fn force_per_length_to_lattice(&self, f: f64) -> f64 {
+        self.stiffness_to_lattice(f)
+    }
+    /// Force per length: lu → \[N/m\].
+    pub fn force_per_length_to_physical(&self, f: f64) -> f64 {
+        self.stiffness_to_physical(f)
+    }
+    /// Force: `F_lu = F/(C_k Δx)` (F in N, the seed's 2D convention, physics.md §1.2).
+    pub fn force_to_lattice(&self, f: f64) -> f64 {
+        f / (self.stiffness_scale() * self.dx)
+    }
+    /// Force: `F = F_lu C_k Δx` \[N\].
+    pub fn force_to_physical(&self, f: f64) -> f64 {
+        f * self.stiffness_scale() * self.dx
+    }
+    /// Pressure: `p_lu = p Δx / C_k` (p in Pa); `= p/(ρ (Δx/Δt)²)` when `Re_sim = Re`.
+    pub fn pressure_to_lattice(&self, p: f64) -> f64 {
+        p * self.dx / self.stiffness_scale()
+    }
+    /// Pressure: `p = p_lu C_k/Δx` \[Pa\].
+    pub fn pressure_to_physical(&self, p: f64) -> f64 {
+        p * self.stiffness_scale() / self.dx
+    }
+    /// Energy: `E_lu = E/(C_k Δx²)` (E in J), e.g. `k_B T`; keeps `σ Δy²/(k_B T)` fixed.
+    pub fn energy_to_lattice(&self, e: f64) -> f64 {
+        e / (self.stiffness_scale() * self.dx * self.dx)
+    }
+    /// Energy: `E = E_lu C_k Δx²` \[J\].
+    pub fn energy_to_physical(&self, e: f64) -> f64 {
+        e * self.stiffness_scale() * self.dx * self.dx
+    }
+
+    // ---------------------------------------------------------------- dimensionless groups
+
+    /// Lattice membrane stiffness for a capillary number: `k_s,lu = ν_lu u_lu / Ca` (physics.md §1.2).
+    ///
+    /// # Errors
+    /// [`UnitsError::NonPositive`] (`name = "ca"`) unless `Ca` is finite and > 0.
+    pub fn membrane_stiffness_from_ca(&self, ca: f64) -> Result<f64, UnitsError> {
+        let ca = positive("ca", ca)?;
+        Ok(self.nu * self.u_max / ca)
+    }
+    /// Capillary number of a lattice stiffness, `Ca = ν_lu u_lu / k_s,lu`.
+    pub fn capillary_number(&self, k_s_lattice: f64) -> f64 {
+        self.nu * self.u_max / k_s_lattice
+    }
+    /// Physical bond stiffness for the seed's `σ̃ = σ H/(ρ ν²)`: `σ = σ̃ ρ ν²/H` \[N/m\]
+    /// (`σ̃ = 1` ⇔ 1.92·10⁻⁴ N/m for the seed, physics.md §1.2).
+    pub fn bond_stiffness_physical(&self, sigma_tilde: f64) -> f64 {
+        let s = &self.scales;
+        sigma_tilde * s.phys_rho * s.phys_nu * s.phys_nu / s.phys_length
+    }
+    /// Lattice bond stiffness for `σ̃` (physical viscosity; module doc): `σ_lu = σ̃ ν_lu u_lu / Re`,
+    /// which is `σ̃ ν_lu²/N_H` when `Re_sim = Re` (physics.md §2.1).
+    ///
+    /// # Errors
+    /// [`UnitsError::NonPositive`] (`name = "sigma_tilde"`) unless `σ̃` is finite and > 0.
+    pub fn bond_stiffness_from_sigma_tilde(&self, sigma_tilde: f64) -> Result<f64, UnitsError> {
+        let st = positive("sigma_tilde", sigma_tilde)?;
+        Ok(self.stiffness_to_lattice(self.bond_stiffness_physical(st)))
+    }
+    /// The seed's `σ̃ = σ_lu Re / (ν_lu u_lu)` of a lattice bond stiffness (inverse of
+    /// [`UnitConverter::bond_stiffness_from_sigma_tilde`]).
+    pub fn sigma_tilde(&self, sigma_lattice: f64) -> f64 {
+        sigma_lattice * self.physical_reynolds() / (self.nu * self.u_max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        ((a - b) / b).abs()
+    }
+
+    /// physics.md §2.1 table [derived]: (N_H, τ, u_max,lu, Δx [m], Δt [s], steps to t* = 5, k_s,lu, σ_lu).
+    /// Values are printed to 3 significant figures, so the tolerance is 0.5 % (half a unit in the last digit
+    /// relative to the smallest mantissa, 1.85).
+    const TABLE: [(usize, f64, f64, f64, f64, f64, f64, f64); 5] = [
+        (60, 1.0, 2.78e-5, 125e-9, 2.17e-9, 1.1e7, 4.63e-3, 4.63e-4),
+        (75, 1.0, 2.22e-5, 100e-9, 1.39e-9, 1.7e7, 3.70e-3, 3.70e-4),
+        (75, 2.0, 6.67e-5, 100e-9, 4.17e-9, 5.6e6, 3.33e-2, 3.33e-3),
+        (150, 1.0, 1.11e-5, 50e-9, 3.47e-10, 6.8e7, 1.85e-3, 1.85e-4),
+        (
+            450, 1.0, 3.70e-6, 16.7e-9, 3.86e-11, 6.1e8, 6.17e-4, 6.17e-5,
+        ),
+    ];
+
+    #[test]
+    fn reproduces_physics_md_table_2_1() {
+        for (n_h, tau, u, dx, dt, steps, ks, sigma) in TABLE {
+            let c = UnitConverter::new(PhysicalScales::seed(), n_h, LatticeChoice::Tau { tau })
+                .unwrap();
+            let tol = 5e-3;
+            assert!(
+                rel(c.u_max(), u) < tol,
+                "N_H={n_h} τ={tau}: u_max,lu {} vs {u} (physics.md §2.1)",
+                c.u_max()
+            );
+            assert!(
+                rel(c.dx(), dx) < tol,
+                "N_H={n_h}: Δx {} vs {dx} (physics.md §2.1)",
+                c.dx()
+            );
+            assert!(
+                rel(c.dt(), dt) < tol,
+                "N_H={n_h} τ={tau}: Δt {} vs {dt} (physics.md §2.1)",
+                c.dt()
+            );
+            // steps are printed to 2 significant figures: 5 % tolerance
+            let s = c.steps_for_convective_time(5.0);
+            assert!(
+                rel(s, steps) < 0.05,
+                "N_H={n_h} τ={tau}: steps {s} vs {steps} (physics.md §2.1)"
+            );
+            let k = c.membrane_stiffness_from_ca(1e-3).unwrap();
+            assert!(
+                rel(k, ks) < tol,
+                "N_H={n_h} τ={tau}: k_s,lu {k} vs {ks} (physics.md §2.1)"
+            );
+            let sg = c.bond_stiffness_from_sigma_tilde(1.0).unwrap();
+            assert!(
+                rel(sg, sigma) < tol,
+                "N_H={n_h} τ={tau}: σ_lu {sg} vs {sigma} (physics.md §2.1)"
+            );
+            // §2.1 closed forms: Δt = ν_lu Δx²/ν and σ_lu = σ̃ ν_lu²/N_H, exactly (round-off)
+            let dt_formula = c.nu() * c.dx() * c.dx() / 1.2e-6;
+            assert!(
+                rel(c.dt(), dt_formula) < 1e-12,
+                "Δt {} vs ν_lu Δx²/ν {dt_formula}",
+                c.dt()
+            );
+            let sg_formula = c.nu() * c.nu() / n_h as f64;
+            assert!(
+                rel(sg, sg_formula) < 1e-12,
+                "σ_lu {sg} vs ν_lu²/N_H {sg_formula}"
+            );
+        }
+    }
+
+    #[test]
+    fn seed_si_values_of_physics_md_1_2() {
+        let c = UnitConverter::new(PhysicalScales::seed(), 75, LatticeChoice::Tau { tau: 1.0 })
+            .unwrap();
+        // k_s = ρνu_max/Ca = 1.92e-3 N/m (physics.md §1.2)
+        let ks_lu = c.membrane_stiffness_from_ca(1e-3).unwrap();
+        let ks = c.stiffness_to_physical(ks_lu);
+        assert!(
+            rel(ks, 1.92e-3) < 1e-9,
+            "k_s {ks} N/m vs 1.92e-3 (physics.md §1.2)"
+        );
+        // σ = 1 ⇔ 1.92e-4 N/m (physics.md §1.2)
+        let s = c.bond_stiffness_physical(1.0);
+        assert!(
+            rel(s, 1.92e-4) < 1e-9,
+            "σ(σ̃=1) {s} N/m vs 1.92e-4 (physics.md §1.2)"
+        );
+        // force unit ρν² = 1.44e-9 N, energy unit ρν²H = 1.08e-14 J
+        let f_unit_lu = c.force_to_lattice(1.44e-9);
+        let f_expected = c.nu() * c.nu(); // ρν² in lattice units (ρ_lu = 1), Re_sim = Re
+        assert!(
+            rel(f_unit_lu, f_expected) < 1e-9,
+            "ρν² in lu {f_unit_lu} vs ν_lu² {f_expected}"
+        );
+        // k_BT(310 K) = 4.28e-21 J = 3.96e-7 energy units ρν²H (physics.md §1.2), 3 s.f.
+        let kbt_lu = c.energy_to_lattice(4.28e-21);
+        let e_unit_lu = c.nu() * c.nu() * 75.0;
+        assert!(
+            rel(kbt_lu / e_unit_lu, 3.96e-7) < 5e-3,
+            "k_BT/(ρν²H) {} vs 3.96e-7",
+            kbt_lu / e_unit_lu
+        );
+        // Poiseuille pressure drop over L = 10H: 20.48 Pa (physics.md §1.2); in lu 8 ν u L/H² with ρ = 1
+        let dp_lu = 8.0 * c.nu() * c.u_max() * 750.0 / (75.0 * 75.0);
+        let dp = c.pressure_to_physical(dp_lu);
+        assert!(
+            rel(dp, 20.48) < 1e-3,
+            "Poiseuille Δp {dp} Pa vs 20.48 (physics.md §1.2)"
+        );
+        // t* = 5 is 23.4 ms (physics.md §1.2)
+        let t = c.time_to_physical(c.steps_for_convective_time(5.0));
+        assert!(rel(t, 23.4375e-3) < 1e-9, "t(t*=5) {t} s vs 23.4375e-3");
+    }
+
+    #[test]
+    fn raised_reynolds_keeps_dimensionless_groups() {
+        let seed = UnitConverter::new(PhysicalScales::seed(), 75, LatticeChoice::Tau { tau: 1.0 })
+            .unwrap();
+        for choice in [
+            LatticeChoice::TauAndReynolds {
+                tau: 0.8,
+                reynolds: 0.5,
+            },
+            LatticeChoice::VelocityAndReynolds {
+                u_max: 0.01,
+                reynolds: 1.0,
+            },
+        ] {
+            let c = UnitConverter::new(PhysicalScales::seed(), 40, choice).unwrap();
+            // Re_sim = u_lu N_H/ν_lu by construction
+            let re = c.u_max() * 40.0 / c.nu();
+            assert!(rel(re, c.simulated_reynolds()) < 1e-12, "Re_sim {re}");
+            // Ca of the SI membrane stiffness is unchanged
+            let ks_si = 1.92e-3;
+            let ca = c.capillary_number(c.stiffness_to_lattice(ks_si));
+            assert!(
+                rel(ca, 1e-3) < 1e-12,
+                "Ca {ca} after Re change, expected 1e-3"
+            );
+            // σ̃ (physical viscosity) unchanged, and the ratio k_s/σ stays the SI one (10, physics.md §1.2)
+            let sg = c.bond_stiffness_from_sigma_tilde(1.0).unwrap();
+            assert!(rel(c.sigma_tilde(sg), 1.0) < 1e-12, "σ̃ round trip");
+            let ks = c.membrane_stiffness_from_ca(1e-3).unwrap();
+            assert!(
+                rel(ks / sg, 10.0) < 1e-9,
+                "k_s/σ = {} vs 1.92e-3/1.92e-4 = 10",
+                ks / sg
+            );
+            // k H/u_max unchanged: k_lu N_H/u_lu = k_SI H/u_max
+            let k = 3.7e2; // 1/s
+            let lhs = c.rate_to_lattice(k) * 40.0 / c.u_max();
+            let rhs = k * 7.5e-6 / 1.6e-3;
+            assert!(rel(lhs, rhs) < 1e-12, "k H/u_max {lhs} vs {rhs}");
+            // advective time preserved: t* = 5 is 23.4375 ms whatever Re_sim
+            let t = c.time_to_physical(c.steps_for_convective_time(5.0));
+            assert!(rel(t, 23.4375e-3) < 1e-12, "t(t*=5) {t}");
+            // fewer steps than at Re = 0.01 (the point of raising Re)
+            assert!(c.steps_for_convective_time(5.0) < seed.steps_for_convective_time(5.0) / 10.0);
+        }
+    }
+
+    #[test]
+    fn round_trips_are_identities() {
+        let c = UnitConverter::new(
+            PhysicalScales::seed(),
+            50,
+            LatticeChoice::TauAndReynolds {
+                tau: 0.9,
+                reynolds: 0.2,
+            },
+        )
+        .unwrap();
+        let x = 1.234_567;
+        type Pair = (
+            fn(&UnitConverter, f64) -> f64,
+            fn(&UnitConverter, f64) -> f64,
+        );
+        let pairs: [Pair; 10] = [
+            (
+                UnitConverter::length_to_lattice,
+                UnitConverter::length_to_physical,
+            ),
+            (
+                UnitConverter::time_to_lattice,
+                UnitConverter::time_to_physical,
+            ),
+            (
+                UnitConverter::velocity_to_lattice,
+                UnitConverter::velocity_to_physical,
+            ),
+            (
+                UnitConverter::rate_to_lattice,
+                UnitConverter::rate_to_physical,
+            ),
+            (
+                UnitConverter::density_to_lattice,
+                UnitConverter::density_to_physical,
+            ),
+            (
+                UnitConverter::stiffness_to_lattice,
+                UnitConverter::stiffness_to_physical,
+            ),
+            (
+                UnitConverter::force_per_length_to_lattice,
+                UnitConverter::force_per_length_to_physical,
+            ),
+            (
+                UnitConverter::force_to_lattice,
+                UnitConverter::force_to_physical,
+            ),
+            (
+                UnitConverter::pressure_to_lattice,
+                UnitConverter::pressure_to_physical,
+            ),
+            (
+                UnitConverter::energy_to_lattice,
+                UnitConverter::energy_to_physical,
+            ),
+        ];
+        for (i, (to, back)) in pairs.iter().enumerate() {
+            let y = back(&c, to(&c, x));
+            assert!(rel(y, x) < 1e-14, "pair {i}: round trip {y} vs {x}");
+        }
+        // the physical centre-line velocity maps to u_max,lu
+        assert!(rel(c.velocity_to_lattice(1.6e-3), c.u_max()) < 1e-14);
+    }
+
+    #[test]
+    fn rejects_bad_inputs_with_named_errors() {
+        let s = PhysicalScales::seed();
+        assert_eq!(
+            UnitConverter::new(s, 75, LatticeChoice::Tau { tau: 0.5 }),
+            Err(UnitsError::TauTooSmall { tau: 0.5 })
+        );
+        let e = UnitConverter::new(
+            s,
+            75,
+            LatticeChoice::TauAndReynolds {
+                tau: 0.4,
+                reynolds: 1.0,
+            },
+        )
+        .unwrap_err();
+        assert_eq!(
+            e,
+            UnitsError::TauTooSmall { tau: 0.4 },
+            "τ ≤ ½ must be rejected"
+        );
+        let e = UnitConverter::new(
+            s,
+            75,
+            LatticeChoice::VelocityAndReynolds {
+                u_max: 0.1,
+                reynolds: 1.0,
+            },
+        )
+        .unwrap_err();
+        assert!(
+            matches!(e, UnitsError::MachTooHigh { .. }),
+            "Ma = 0.17 > 0.1 must be rejected: {e:?}"
+        );
+        assert!(
+            e.to_string().contains("0.1"),
+            "message names the limit: {e}"
+        );
+        let mut bad = s;
+        bad.phys_nu = -1.0;
+        let e = UnitConverter::new(bad, 75, LatticeChoice::Tau { tau: 1.0 }).unwrap_err();
+        assert_eq!(
+            e,
+            UnitsError::NonPositive {
+                name: "phys_nu",
+                value: -1.0
+            }
+        );
+        assert!(e.to_string().contains("phys_nu"));
+        bad = s;
+        bad.phys_length = f64::NAN;
+        assert!(UnitConverter::new(bad, 75, LatticeChoice::Tau { tau: 1.0 }).is_err());
+        assert!(UnitConverter::new(s, 0, LatticeChoice::Tau { tau: 1.0 }).is_err());
+        assert!(
+            UnitConverter::new(
+                s,
+                75,
+                LatticeChoice::TauAndReynolds {
+                    tau: 1.0,
+                    reynolds: 0.0
+                }
+            )
+            .is_err()
+        );
+        let c = UnitConverter::new(s, 75, LatticeChoice::Tau { tau: 1.0 }).unwrap();
+        assert!(c.membrane_stiffness_from_ca(0.0).is_err());
+        assert!(c.bond_stiffness_from_sigma_tilde(f64::INFINITY).is_err());
+        // explicit Mach limit
+        assert!(
+            UnitConverter::with_mach_limit(
+                s,
+                10,
+                LatticeChoice::VelocityAndReynolds {
+                    u_max: 0.1,
+                    reynolds: 1.0
+                },
+                0.2
+            )
+            .is_ok()
+        );
+        assert!(
+            UnitConverter::with_mach_limit(s, 10, LatticeChoice::Tau { tau: 1.0 }, 0.0).is_err()
+        );
+    }
+}
