@@ -1,0 +1,298 @@
+//! Zou–He boundaries (Zou & He 1997, Phys. Fluids 9:1591): on-node velocity, pressure and wall
+//! conditions, written once for any edge in the edge's own frame.
+//!
+//! With n the inward normal and t the tangent of the edge, the populations are split into
+//! unknown (e·n > 0), outgoing (e·n < 0) and tangential (e·n = 0). With
+//! S = Σ_tangential f + 2 Σ_outgoing f and the momentum to impose j = ρu − F/2 (Guo forcing,
+//! physics.md §4):
+//!
+//! * velocity given: ρ = (S − F_n/2)/(1 − u_n);
+//! * density (pressure p = ρ/3) given, u_t = 0: j_n = ρ − S;
+//!
+//! then the unknowns are
+//! f_n = f_{−n} + (2/3) j_n,
+//! f_{n+t} = f_{−n−t} − ½(f_t − f_{−t}) + j_n/6 + j_t/2,
+//! f_{n−t} = f_{−n+t} + ½(f_t − f_{−t}) + j_n/6 − j_t/2,
+//! which is physics.md §4 for each of the four edges. Substituted back, they return the imposed
+//! ρ and Σ f e exactly (tested).
+//!
+//! **Corner rule** (nodes shared by two on-node edges, owned by the y-normal wall): with inward
+//! normals n₁ (x-edge) and n₂ (y-edge) and j = ρ_c u_w − F/2, the three populations along n₁,
+//! n₂ and n₁ + n₂ bounce back with the momentum term f_q = f_q̄ + 6 w_q e_q·j; the buried pair
+//! n₁ − n₂, n₂ − n₁ shares what remains of the density ρ_c of the diagonal neighbour, split by
+//! ±(n₁ − n₂)·j/12 so that Σ f e = j. At rest this is the usual rule f₁ = f₃, f₂ = f₄, f₅ = f₇,
+//! f₆ = f₈ = ½[ρ_c − (f₀ + … )] of physics.md §4.
+
+use super::{Boundary, BoundaryKind, Edge, EdgeSpan, check_profile_len};
+use crate::d2q9::{C, OPPOSITE, Q, W};
+use crate::{Lattice, LbmError, PdfField, Vec2};
+
+fn dir(e: [i32; 2]) -> usize {
+    C.iter().position(|c| *c == e).expect("a D2Q9 velocity")
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Imposed {
+    Velocity(Vec2),
+    Density(f64),
+}
+
+/// Direction indices of one edge frame.
+#[derive(Clone, Copy, Debug)]
+struct Frame {
+    n: [i32; 2],
+    t: [i32; 2],
+    q_n: usize,
+    q_nt: usize,
+    q_nmt: usize,
+    q_t: usize,
+    q_mt: usize,
+}
+
+impl Frame {
+    fn new(edge: Edge) -> Self {
+        let n = edge.inward_normal();
+        let t = edge.tangent();
+        Self {
+            n,
+            t,
+            q_n: dir(n),
+            q_nt: dir([n[0] + t[0], n[1] + t[1]]),
+            q_nmt: dir([n[0] - t[0], n[1] - t[1]]),
+            q_t: dir(t),
+            q_mt: dir([-t[0], -t[1]]),
+        }
+    }
+
+    #[inline]
+    fn apply(&self, pdfs: &mut PdfField, i: usize, j: usize, imposed: Imposed, force: Vec2) {
+        let f = pdfs.node(i, j);
+        let (n, t) = (self.n, self.t);
+        let mut s = 0.0;
+        for q in 0..Q {
+            let en = C[q][0] * n[0] + C[q][1] * n[1];
+            if en == 0 {
+                s += f[q];
+            } else if en < 0 {
+                s += 2.0 * f[q];
+            }
+        }
+        let f_n = force.x * n[0] as f64 + force.y * n[1] as f64;
+        let f_t = force.x * t[0] as f64 + force.y * t[1] as f64;
+        let (jn, jt) = match imposed {
+            Imposed::Velocity(u) => {
+                let un = u.x * n[0] as f64 + u.y * n[1] as f64;
+                let ut = u.x * t[0] as f64 + u.y * t[1] as f64;
+                let rho = (s - 0.5 * f_n) / (1.0 - un);
+                (rho * un - 0.5 * f_n, rho * ut - 0.5 * f_t)
+            }
+            Imposed::Density(rho) => (rho - s, -0.5 * f_t),
+        };
+        let half_dt = 0.5 * (f[self.q_t] - f[self.q_mt]);
+        pdfs.set(self.q_n, i, j, f[OPPOSITE[self.q_n]] + (2.0 / 3.0) * jn);
+        pdfs.set(self.q_nt, i, j, f[OPPOSITE[self.q_nt]] - half_dt + jn / 6.0 + 0.5 * jt);
+        pdfs.set(self.q_nmt, i, j, f[OPPOSITE[self.q_nmt]] + half_dt + jn / 6.0 - 0.5 * jt);
+    }
+}
+
+/// Corner rule at node (i, j) with inward normals `n1` (x-edge) and `n2` (y-edge).
+fn corner(pdfs: &mut PdfField, lattice: &Lattice, i: usize, j: usize, n2: [i32; 2], u: Vec2, force: &[Vec2]) {
+    let n1 = if i == 0 { [1, 0] } else { [-1, 0] };
+    let (ci, cj) = ((i as i32 + n1[0] + n2[0]) as usize, (j as i32 + n1[1] + n2[1]) as usize);
+    let rho_c: f64 = pdfs.node(ci, cj).iter().sum();
+    let fv = force[lattice.index(i, j)];
+    let jx = rho_c * u.x - 0.5 * fv.x;
+    let jy = rho_c * u.y - 0.5 * fv.y;
+    let mut f = pdfs.node(i, j);
+    for e in [n1, n2, [n1[0] + n2[0], n1[1] + n2[1]]] {
+        let q = dir(e);
+        f[q] = f[OPPOSITE[q]] + 6.0 * W[q] * (e[0] as f64 * jx + e[1] as f64 * jy);
+    }
+    let ea = [n1[0] - n2[0], n1[1] - n2[1]];
+    let (qa, qb) = (dir(ea), dir([-ea[0], -ea[1]]));
+    let others: f64 = (0..Q).filter(|&q| q != qa && q != qb).map(|q| f[q]).sum();
+    let x = 0.5 * (rho_c - others);
+    let d = (ea[0] as f64 * jx + ea[1] as f64 * jy) / 12.0;
+    f[qa] = x + d;
+    f[qb] = x - d;
+    pdfs.set_node(i, j, &f);
+}
+
+/// Zou–He velocity inlet (or any velocity-prescribed open boundary) with a per-node profile.
+#[derive(Clone, Debug)]
+pub struct ZouHeVelocity {
+    edge: Edge,
+    profile: Vec<Vec2>,
+    span: Option<EdgeSpan>,
+    frame: Frame,
+}
+
+impl ZouHeVelocity {
+    /// Prescribe `profile[k]` at the k-th node along `edge` (k counts along +y on west/east
+    /// edges and +x on south/north); one entry per edge node.
+    pub fn new(edge: Edge, profile: Vec<Vec2>) -> Self {
+        Self { edge, profile, span: None, frame: Frame::new(edge) }
+    }
+
+    /// The same velocity at every node of the edge.
+    pub fn uniform(edge: Edge, u: Vec2, lattice: &Lattice) -> Self {
+        Self::new(edge, vec![u; edge.len(lattice)])
+    }
+
+    /// Plane-Poiseuille inflow between on-node walls at the two ends of the edge:
+    /// u_n(s) = 4 u_max s (H − s)/H² along the inward normal, H = (edge nodes − 1),
+    /// zero at the wall nodes (physics.md §4, west inlet profile).
+    pub fn parabolic(edge: Edge, u_max: f64, lattice: &Lattice) -> Self {
+        let len = edge.len(lattice);
+        let h = (len.max(2) - 1) as f64;
+        let n = edge.inward_normal();
+        let profile = (0..len)
+            .map(|k| {
+                let s = k as f64;
+                let un = 4.0 * u_max * s * (h - s) / (h * h);
+                Vec2::new(un * n[0] as f64, un * n[1] as f64)
+            })
+            .collect();
+        Self::new(edge, profile)
+    }
+
+    /// The prescribed profile.
+    pub fn profile(&self) -> &[Vec2] {
+        &self.profile
+    }
+}
+
+impl Boundary for ZouHeVelocity {
+    fn name(&self) -> &'static str {
+        "Zou–He velocity"
+    }
+    fn edge(&self) -> Edge {
+        self.edge
+    }
+    fn kind(&self) -> BoundaryKind {
+        BoundaryKind::Open
+    }
+    fn max_speed(&self) -> f64 {
+        self.profile.iter().map(|u| u.norm()).fold(0.0, f64::max)
+    }
+    fn rebuild(&mut self, lattice: &Lattice, span: EdgeSpan) -> Result<(), LbmError> {
+        check_profile_len(self.name(), self.edge, lattice, self.profile.len())?;
+        self.span = Some(span);
+        Ok(())
+    }
+    fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice) {
+        let Some(span) = self.span else { return };
+        for k in span.start..span.end {
+            let (i, j) = self.edge.node(lattice, k);
+            let fv = force[lattice.index(i, j)];
+            self.frame.apply(pdfs, i, j, Imposed::Velocity(self.profile[k]), fv);
+        }
+    }
+}
+
+/// Zou–He pressure (density) boundary with zero tangential velocity: p = c_s² ρ_out.
+#[derive(Clone, Debug)]
+pub struct ZouHePressure {
+    edge: Edge,
+    rho: f64,
+    span: Option<EdgeSpan>,
+    frame: Frame,
+}
+
+impl ZouHePressure {
+    /// Impose density `rho` (pressure ρ/3) on `edge`.
+    pub fn new(edge: Edge, rho: f64) -> Self {
+        Self { edge, rho, span: None, frame: Frame::new(edge) }
+    }
+}
+
+impl Boundary for ZouHePressure {
+    fn name(&self) -> &'static str {
+        "Zou–He pressure"
+    }
+    fn edge(&self) -> Edge {
+        self.edge
+    }
+    fn kind(&self) -> BoundaryKind {
+        BoundaryKind::Open
+    }
+    fn rebuild(&mut self, _lattice: &Lattice, span: EdgeSpan) -> Result<(), LbmError> {
+        if !(self.rho.is_finite() && self.rho > 0.0) {
+            return Err(LbmError::BoundaryConflict {
+                name: self.name(),
+                edge: self.edge,
+                reason: "density must be positive and finite",
+            });
+        }
+        self.span = Some(span);
+        Ok(())
+    }
+    fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice) {
+        let Some(span) = self.span else { return };
+        for k in span.start..span.end {
+            let (i, j) = self.edge.node(lattice, k);
+            let fv = force[lattice.index(i, j)];
+            self.frame.apply(pdfs, i, j, Imposed::Density(self.rho), fv);
+        }
+    }
+}
+
+/// Zou–He on-node wall, at rest or moving with velocity `u_w` (a lid, a Couette wall).
+#[derive(Clone, Debug)]
+pub struct ZouHeWall {
+    edge: Edge,
+    velocity: Vec2,
+    span: Option<EdgeSpan>,
+    frame: Frame,
+}
+
+impl ZouHeWall {
+    /// A wall on the nodes of `edge` moving with `velocity` (zero for no-slip).
+    pub fn new(edge: Edge, velocity: Vec2) -> Self {
+        Self { edge, velocity, span: None, frame: Frame::new(edge) }
+    }
+
+    /// A no-slip wall.
+    pub fn no_slip(edge: Edge) -> Self {
+        Self::new(edge, Vec2::zeros())
+    }
+}
+
+impl Boundary for ZouHeWall {
+    fn name(&self) -> &'static str {
+        "Zou–He wall"
+    }
+    fn edge(&self) -> Edge {
+        self.edge
+    }
+    fn kind(&self) -> BoundaryKind {
+        BoundaryKind::OnNodeWall
+    }
+    fn max_speed(&self) -> f64 {
+        self.velocity.norm()
+    }
+    fn rebuild(&mut self, _lattice: &Lattice, span: EdgeSpan) -> Result<(), LbmError> {
+        self.span = Some(span);
+        Ok(())
+    }
+    fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice) {
+        let Some(span) = self.span else { return };
+        let mut start = span.start;
+        let mut end = span.end;
+        if span.corners[0] {
+            let (i, j) = self.edge.node(lattice, span.start);
+            corner(pdfs, lattice, i, j, self.frame.n, self.velocity, force);
+            start += 1;
+        }
+        if span.corners[1] {
+            let (i, j) = self.edge.node(lattice, span.end - 1);
+            corner(pdfs, lattice, i, j, self.frame.n, self.velocity, force);
+            end -= 1;
+        }
+        for k in start..end {
+            let (i, j) = self.edge.node(lattice, k);
+            let fv = force[lattice.index(i, j)];
+            self.frame.apply(pdfs, i, j, Imposed::Velocity(self.velocity), fv);
+        }
+    }
+}

@@ -1,0 +1,81 @@
+//! The fused collide–stream kernel (AA pattern, structure of arrays, vectorised over a row).
+//!
+//! One call of [`row`] updates one lattice row. The nine population slices are passed as nine
+//! separate `&mut [f64]` arguments so the compiler knows they do not alias and vectorises the
+//! loop over the nodes of the row; each slice is already offset so that node `i` of the row
+//! touches index `i` of every slice (see [`PdfField`](crate::PdfField) for the layout):
+//!
+//! * even step: `f_q = s[q][i]`, collide, `s[q̄][i] = f*_q`;
+//! * odd step:  `f_q = s[q̄][i]`, collide, `s[q][i] = f*_q`, with `s[k]` the row `j + e_k,y` of
+//!   array k shifted by `e_k,x`.
+
+use crate::Vec2;
+use crate::collision::Collision;
+use crate::d2q9::Q;
+use crate::forcing::Forcing;
+
+/// Update one row. `force` is the row's body-force density (ignored unless `F::ENABLED`).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn row<C: Collision, F: Forcing, const ODD: bool>(
+    collision: &C,
+    s0: &mut [f64],
+    s1: &mut [f64],
+    s2: &mut [f64],
+    s3: &mut [f64],
+    s4: &mut [f64],
+    s5: &mut [f64],
+    s6: &mut [f64],
+    s7: &mut [f64],
+    s8: &mut [f64],
+    force: &[Vec2],
+) {
+    let n = s0.len();
+    let (s1, s2, s3, s4) = (&mut s1[..n], &mut s2[..n], &mut s3[..n], &mut s4[..n]);
+    let (s5, s6, s7, s8) = (&mut s5[..n], &mut s6[..n], &mut s7[..n], &mut s8[..n]);
+    let force = if F::ENABLED { &force[..n] } else { force };
+    let rates = collision.rates();
+    for i in 0..n {
+        let mut f: [f64; Q] = if ODD {
+            [s0[i], s3[i], s4[i], s1[i], s2[i], s7[i], s8[i], s5[i], s6[i]]
+        } else {
+            [s0[i], s1[i], s2[i], s3[i], s4[i], s5[i], s6[i], s7[i], s8[i]]
+        };
+        let rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
+        let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
+        let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
+        let inv = 1.0 / rho;
+        let (fx, fy) = if F::ENABLED { (force[i].x, force[i].y) } else { (0.0, 0.0) };
+        let ux = (jx + F::VELOCITY_SHIFT * fx) * inv;
+        let uy = (jy + F::VELOCITY_SHIFT * fy) * inv;
+        collision.collide(&mut f, rho, ux, uy);
+        if F::ENABLED {
+            let mut src = [0.0; Q];
+            F::source(ux, uy, fx, fy, rates, &mut src);
+            for q in 0..Q {
+                f[q] += src[q];
+            }
+        }
+        if ODD {
+            s0[i] = f[0];
+            s1[i] = f[1];
+            s2[i] = f[2];
+            s3[i] = f[3];
+            s4[i] = f[4];
+            s5[i] = f[5];
+            s6[i] = f[6];
+            s7[i] = f[7];
+            s8[i] = f[8];
+        } else {
+            s0[i] = f[0];
+            s3[i] = f[1];
+            s4[i] = f[2];
+            s1[i] = f[3];
+            s2[i] = f[4];
+            s7[i] = f[5];
+            s8[i] = f[6];
+            s5[i] = f[7];
+            s6[i] = f[8];
+        }
+    }
+}

@@ -1,0 +1,75 @@
+//! # lbm-core — a validated, bandwidth-bound D2Q9 lattice Boltzmann solver
+//!
+//! A 2D lattice Boltzmann solver for weakly compressible, low-Mach flows, written for the
+//! capillary workspace (the model of Coclite, Pascazio, de Tullio & Decuzzi, J. Fluids Struct.)
+//! and usable on its own.
+//!
+//! * **Lattice**: D2Q9 ([`d2q9`]), numbering of the study (physics.md §3.1).
+//! * **Collision**: [`Bgk`] and [`Trt`] (magic parameter Λ, default 3/16) behind the
+//!   [`Collision`] trait, monomorphised in the cell loop.
+//! * **Forcing**: [`Guo`] (Hermite form, consistent with TRT's two rates) or [`NoForce`] (no force
+//!   code compiled in). The body-force density is a dense field the caller fills each step; the
+//!   reported velocity is ρu = Σ f_i e_i + F/2.
+//! * **Boundaries** ([`boundary`]): Zou–He velocity (any per-node profile, parabolic helper),
+//!   pressure and on-node walls (resting or moving), a corner rule, halfway bounce-back, and
+//!   periodic axes.
+//! * **Kernel**: fused collide–stream, in-place AA pattern, structure of arrays, vectorised along
+//!   rows and parallel over rows with rayon ([`Threads`]); 144 B of memory traffic per node update,
+//!   no allocation per step; serial and parallel runs are bitwise identical.
+//! * **Macroscopic fields**: density, pressure, velocity, deviatoric stress from the
+//!   non-equilibrium populations (with the force correction).
+//! * **Errors** ([`LbmError`]): τ out of range, Mach number too high, grid too small, missing or
+//!   conflicting boundaries, non-finite values (with the step and the node).
+//!
+//! ## Units and conventions
+//! Lattice units throughout: Δx = Δt = 1, reference density ρ₀ = 1, c_s² = 1/3, pressure
+//! p = c_s² ρ, kinematic viscosity ν = (τ − ½)/3. Node (i, j) sits at (i, j); dense fields are
+//! indexed `j · nx + i`. Conversion from physical units is in [`units`].
+//!
+//! ## Example: force-driven channel
+//! ```
+//! use lbm_core::{Bgk, Guo, Lattice, Solver, Vec2};
+//! use lbm_core::boundary::{Edge, ZouHeWall};
+//!
+//! let (nx, ny, tau) = (4, 21, 0.8);
+//! let mut s = Solver::new(Lattice::channel(nx, ny, true), Bgk::new(tau)?, Guo)?;
+//! s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))?;
+//! s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))?;
+//! let (h, u_max) = ((ny - 1) as f64, 0.01);
+//! let nu = (tau - 0.5) / 3.0;
+//! s.body_force_mut().fill(Vec2::new(8.0 * nu * u_max / (h * h), 0.0));
+//! s.run(4000)?;
+//! s.compute_macroscopic();
+//! let centre = s.velocity()[s.lattice().index(0, ny / 2)].x;
+//! assert!((centre - u_max).abs() < 1e-6 * u_max);
+//! # Ok::<(), lbm_core::LbmError>(())
+//! ```
+//!
+//! ## Features
+//! * `parallel` — enables [`Threads::Rayon`] (rayon over rows). The choice stays a run-time
+//!   argument; without the feature only [`Threads::Serial`] exists.
+//! * `serde` — `Serialize`/`Deserialize` on [`SolverState`], [`PdfField`], [`Lattice`], the
+//!   collision operators and the unit converter, for checkpoints.
+
+pub mod boundary;
+pub mod collision;
+pub mod d2q9;
+mod error;
+mod field;
+pub mod forcing;
+mod kernel;
+mod lattice;
+mod parallel;
+mod solver;
+pub mod units;
+
+pub use collision::{Bgk, Collision, Rates, Trt};
+pub use error::LbmError;
+pub use field::PdfField;
+pub use forcing::{Forcing, Guo, NoForce};
+pub use lattice::Lattice;
+pub use parallel::Threads;
+pub use solver::{DEFAULT_CHECK_INTERVAL, DEFAULT_MACH_LIMIT, Solver, SolverState};
+
+/// 2D vector of f64 (nalgebra), used for velocities and forces.
+pub type Vec2 = nalgebra::Vector2<f64>;

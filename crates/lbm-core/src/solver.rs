@@ -1,0 +1,559 @@
+//! The solver: populations, body force, macroscopic fields, boundaries and the step.
+
+use crate::boundary::{Boundary, BoundaryKind, Edge, EdgeSpan};
+use crate::collision::Collision;
+use crate::d2q9::{C, CS2, Q, equilibrium};
+use crate::forcing::Forcing;
+use crate::kernel;
+use crate::{Lattice, LbmError, PdfField, Threads, Vec2};
+use nalgebra::Matrix2;
+
+/// Default limit of the lattice Mach number |u|/c_s accepted for prescribed and initial velocities
+/// and checked by [`Solver::check`]. Compressibility errors grow as Ma²; 0.3 is the usual upper end
+/// of the usable range for the D2Q9 second-order equilibrium (Krüger et al. 2017, §7.3.2).
+pub const DEFAULT_MACH_LIMIT: f64 = 0.3;
+
+/// Default number of steps between two finiteness checks (see [`Solver::set_check_interval`]).
+pub const DEFAULT_CHECK_INTERVAL: u64 = 100;
+
+/// The serialisable state of a [`Solver`]: everything that evolves (boundaries and the collision
+/// operator are configuration and are rebuilt by the caller).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SolverState {
+    /// Lattice shape.
+    pub lattice: Lattice,
+    /// Step counter.
+    pub step: u64,
+    /// Populations (with the AA parity).
+    pub pdfs: PdfField,
+    /// Body-force density field.
+    pub force: Vec<Vec2>,
+    /// Density field as last computed.
+    pub rho: Vec<f64>,
+    /// Velocity field as last computed.
+    pub u: Vec<Vec2>,
+}
+
+/// A D2Q9 lattice Boltzmann solver with collision operator `C` and forcing scheme `F`.
+///
+/// # One step
+/// [`Solver::step`] runs the fused collide–stream kernel over all nodes (relaxation by `C`, the
+/// source of `F` computed from the body-force field as it stands), then the periodic ghost
+/// exchange, then the boundaries (y-normal edges first, then x-normal ones), and every
+/// [`check interval`](Solver::set_check_interval) steps a finiteness check.
+///
+/// # Macroscopic fields
+/// The density and velocity fields are *not* updated by `step` (that would add a pass over
+/// memory). [`Solver::compute_macroscopic`] fills them from the current populations and the
+/// current body force: ρ = Σ f_i, u = (Σ f_i e_i + F/2)/ρ (Guo; u = Σ f_i e_i/ρ without force).
+/// Immersed-boundary coupling calls it with a cleared force field to get the unforced velocity.
+pub struct Solver<C: Collision, F: Forcing> {
+    lattice: Lattice,
+    collision: C,
+    forcing: F,
+    pdfs: PdfField,
+    force: Vec<Vec2>,
+    rho: Vec<f64>,
+    u: Vec<Vec2>,
+    boundaries: Vec<Box<dyn Boundary>>,
+    boundaries_ready: bool,
+    threads: Threads,
+    step: u64,
+    check_interval: u64,
+    mach_limit: f64,
+}
+
+impl<C: Collision, F: Forcing> std::fmt::Debug for Solver<C, F> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Solver")
+            .field("lattice", &self.lattice)
+            .field("collision", &C::NAME)
+            .field("forcing", &F::NAME)
+            .field("tau", &self.collision.tau())
+            .field("step", &self.step)
+            .field("boundaries", &self.boundaries.iter().map(|b| (b.name(), b.edge())).collect::<Vec<_>>())
+            .finish()
+    }
+}
+
+impl<C: Collision, F: Forcing> Solver<C, F> {
+    /// A solver on `lattice` at rest (ρ = 1, u = 0 everywhere), with no boundary attached yet.
+    ///
+    /// Errors if the lattice has fewer than 2 nodes along an axis, or fewer than 3 along a
+    /// non-periodic axis (the corner rule needs an interior neighbour).
+    pub fn new(lattice: Lattice, collision: C, forcing: F) -> Result<Self, LbmError> {
+        let (nx, ny) = (lattice.nx, lattice.ny);
+        let min_x = if lattice.periodic_x { 1 } else { 3 };
+        let min_y = if lattice.periodic_y { 1 } else { 3 };
+        if nx < min_x || ny < min_y {
+            return Err(LbmError::GridTooSmall {
+                nx,
+                ny,
+                reason: format!("need at least {min_x} × {min_y} nodes for these periodicity flags"),
+            });
+        }
+        let n = lattice.len();
+        let mut s = Self {
+            lattice,
+            collision,
+            forcing,
+            pdfs: PdfField::new(&lattice),
+            force: vec![Vec2::zeros(); n],
+            rho: vec![1.0; n],
+            u: vec![Vec2::zeros(); n],
+            boundaries: Vec::new(),
+            boundaries_ready: false,
+            threads: Threads::default(),
+            step: 0,
+            check_interval: DEFAULT_CHECK_INTERVAL,
+            mach_limit: DEFAULT_MACH_LIMIT,
+        };
+        s.initialize_equilibrium(|_, _| (1.0, Vec2::zeros()))?;
+        Ok(s)
+    }
+
+    /// Run the cell loops serially or with rayon (results are bitwise identical).
+    pub fn with_threads(mut self, threads: Threads) -> Self {
+        self.threads = threads;
+        self
+    }
+
+    /// Change the thread choice.
+    pub fn set_threads(&mut self, threads: Threads) {
+        self.threads = threads;
+    }
+
+    /// Steps between two finiteness checks in [`Solver::step`] (0 disables them). Each check reads
+    /// every population once, so its cost is 1/`interval` of a step's memory traffic.
+    pub fn set_check_interval(&mut self, interval: u64) {
+        self.check_interval = interval;
+    }
+
+    /// Accepted lattice Mach number |u|/c_s (default [`DEFAULT_MACH_LIMIT`]).
+    pub fn set_mach_limit(&mut self, limit: f64) {
+        self.mach_limit = limit;
+    }
+
+    /// Attach a boundary condition. Errors if its edge lies on a periodic axis or already has a
+    /// boundary, or if it prescribes a speed beyond the Mach limit.
+    pub fn add_boundary(&mut self, boundary: Box<dyn Boundary>) -> Result<&mut Self, LbmError> {
+        let edge = boundary.edge();
+        if edge.on_periodic_axis(&self.lattice) {
+            return Err(LbmError::BoundaryConflict {
+                name: boundary.name(),
+                edge,
+                reason: "this edge lies on a periodic axis",
+            });
+        }
+        if self.boundaries.iter().any(|b| b.edge() == edge) {
+            return Err(LbmError::BoundaryConflict {
+                name: boundary.name(),
+                edge,
+                reason: "the edge already has a boundary",
+            });
+        }
+        self.check_speed("boundary velocity", boundary.max_speed())?;
+        self.boundaries.push(boundary);
+        self.boundaries_ready = false;
+        Ok(self)
+    }
+
+    fn check_speed(&self, what: &'static str, speed: f64) -> Result<(), LbmError> {
+        let mach = speed / CS2.sqrt();
+        if !mach.is_finite() || mach > self.mach_limit {
+            return Err(LbmError::MachNumber { what, speed, mach, limit: self.mach_limit });
+        }
+        Ok(())
+    }
+
+    fn kind_of(&self, edge: Edge) -> Option<BoundaryKind> {
+        self.boundaries.iter().find(|b| b.edge() == edge).map(|b| b.kind())
+    }
+
+    /// Check every edge of a non-periodic axis has a boundary, fix who owns the corners, and
+    /// give each boundary its span of nodes. Called by [`Solver::step`] when needed.
+    pub fn prepare_boundaries(&mut self) -> Result<(), LbmError> {
+        if self.boundaries_ready {
+            return Ok(());
+        }
+        let lat = self.lattice;
+        for edge in Edge::ALL {
+            if !edge.on_periodic_axis(&lat) && self.kind_of(edge).is_none() {
+                return Err(LbmError::MissingBoundary { edge });
+            }
+        }
+        let both_closed = !lat.periodic_x && !lat.periodic_y;
+        if both_closed {
+            for edge in [Edge::South, Edge::North] {
+                if self.kind_of(edge) == Some(BoundaryKind::Open) {
+                    return Err(LbmError::BoundaryConflict {
+                        name: "open boundary",
+                        edge,
+                        reason: "with both axes closed, the south and north edges must be walls \
+                                 (they own the corners)",
+                    });
+                }
+            }
+        }
+        let south_on_node = self.kind_of(Edge::South) == Some(BoundaryKind::OnNodeWall);
+        let north_on_node = self.kind_of(Edge::North) == Some(BoundaryKind::OnNodeWall);
+        for b in &mut self.boundaries {
+            let edge = b.edge();
+            let len = edge.len(&lat);
+            let span = if edge.is_x_normal() {
+                let start = usize::from(!lat.periodic_y && south_on_node);
+                let end = len - usize::from(!lat.periodic_y && north_on_node);
+                EdgeSpan { start, end, corners: [false, false] }
+            } else {
+                let corners = both_closed && b.kind() == BoundaryKind::OnNodeWall;
+                EdgeSpan { start: 0, end: len, corners: [corners, corners] }
+            };
+            b.rebuild(&lat, span)?;
+        }
+        // y-normal edges first (they own corners), then x-normal ones.
+        self.boundaries.sort_by_key(|b| b.edge().is_x_normal());
+        self.boundaries_ready = true;
+        Ok(())
+    }
+
+    /// Set every node to equilibrium f = f^eq(ρ, u) with `(ρ, u) = init(i, j)`; the body force
+    /// is left as it is. Errors on a non-positive or non-finite density or a velocity beyond the
+    /// Mach limit (the first offending node is named through the error's speed).
+    pub fn initialize_equilibrium(&mut self, mut init: impl FnMut(usize, usize) -> (f64, Vec2)) -> Result<(), LbmError> {
+        let lat = self.lattice;
+        for j in 0..lat.ny {
+            for i in 0..lat.nx {
+                let (rho, u) = init(i, j);
+                if !(rho.is_finite() && rho > 0.0) {
+                    return Err(LbmError::NonFinite { step: self.step, x: i, y: j });
+                }
+                self.check_speed("initial velocity", u.norm())?;
+                let mut f = [0.0; Q];
+                equilibrium(rho, u.x, u.y, &mut f);
+                self.pdfs.set_node(i, j, &f);
+                let k = lat.index(i, j);
+                self.rho[k] = rho;
+                self.u[k] = u;
+            }
+        }
+        Ok(())
+    }
+
+    /// One time step: fused collide–stream, periodic exchange, boundaries, periodic finiteness
+    /// check. Returns [`LbmError::NonFinite`] with the step and node of the first bad value, or
+    /// [`LbmError::MachNumber`] if the flow exceeded the Mach limit, when a check runs.
+    pub fn step(&mut self) -> Result<(), LbmError> {
+        self.prepare_boundaries()?;
+        if self.pdfs.swapped {
+            self.run_kernel::<true>();
+        } else {
+            self.run_kernel::<false>();
+        }
+        self.pdfs.swapped = !self.pdfs.swapped;
+        self.pdfs.exchange_periodic(self.lattice.periodic_x, self.lattice.periodic_y);
+        for b in &mut self.boundaries {
+            b.apply(&mut self.pdfs, &self.force, &self.lattice);
+        }
+        self.step += 1;
+        if self.check_interval > 0 && self.step % self.check_interval == 0 {
+            self.check()?;
+        }
+        Ok(())
+    }
+
+    /// Run `n` steps, stopping at the first error.
+    pub fn run(&mut self, n: u64) -> Result<(), LbmError> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    fn run_kernel<const ODD: bool>(&mut self) {
+        let (nx, ny) = (self.lattice.nx, self.lattice.ny);
+        let w = self.pdfs.stride();
+        // Row of array k used by kernel row j is (j + 1 + dy_k), columns from (1 + dx_k).
+        let off = |k: usize| -> (usize, usize) {
+            if ODD {
+                ((1 + C[k][1]) as usize, (1 + C[k][0]) as usize)
+            } else {
+                (1, 1)
+            }
+        };
+        let o: [(usize, usize); Q] = std::array::from_fn(off);
+        let collision = self.collision;
+        let [d0, d1, d2, d3, d4, d5, d6, d7, d8] = &mut self.pdfs.data;
+        let force = &self.force;
+        macro_rules! call {
+            ($r0:expr, $r1:expr, $r2:expr, $r3:expr, $r4:expr, $r5:expr, $r6:expr, $r7:expr, $r8:expr, $fr:expr) => {
+                kernel::row::<C, F, ODD>(
+                    &collision,
+                    &mut $r0[o[0].1..o[0].1 + nx],
+                    &mut $r1[o[1].1..o[1].1 + nx],
+                    &mut $r2[o[2].1..o[2].1 + nx],
+                    &mut $r3[o[3].1..o[3].1 + nx],
+                    &mut $r4[o[4].1..o[4].1 + nx],
+                    &mut $r5[o[5].1..o[5].1 + nx],
+                    &mut $r6[o[6].1..o[6].1 + nx],
+                    &mut $r7[o[7].1..o[7].1 + nx],
+                    &mut $r8[o[8].1..o[8].1 + nx],
+                    $fr,
+                )
+            };
+        }
+        match self.threads {
+            Threads::Serial => {
+                let mut it0 = d0.chunks_mut(w).skip(o[0].0);
+                let mut it1 = d1.chunks_mut(w).skip(o[1].0);
+                let mut it2 = d2.chunks_mut(w).skip(o[2].0);
+                let mut it3 = d3.chunks_mut(w).skip(o[3].0);
+                let mut it4 = d4.chunks_mut(w).skip(o[4].0);
+                let mut it5 = d5.chunks_mut(w).skip(o[5].0);
+                let mut it6 = d6.chunks_mut(w).skip(o[6].0);
+                let mut it7 = d7.chunks_mut(w).skip(o[7].0);
+                let mut it8 = d8.chunks_mut(w).skip(o[8].0);
+                for fr in force.chunks(nx).take(ny) {
+                    let (Some(r0), Some(r1), Some(r2), Some(r3), Some(r4), Some(r5), Some(r6), Some(r7), Some(r8)) = (
+                        it0.next(),
+                        it1.next(),
+                        it2.next(),
+                        it3.next(),
+                        it4.next(),
+                        it5.next(),
+                        it6.next(),
+                        it7.next(),
+                        it8.next(),
+                    ) else {
+                        unreachable!("storage has ny + 2 rows")
+                    };
+                    call!(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr);
+                }
+            }
+            #[cfg(feature = "parallel")]
+            Threads::Rayon => {
+                use rayon::prelude::*;
+                let min_rows = (16_384 / nx.max(1)).max(1);
+                (
+                    d0.par_chunks_mut(w).skip(o[0].0).take(ny),
+                    d1.par_chunks_mut(w).skip(o[1].0).take(ny),
+                    d2.par_chunks_mut(w).skip(o[2].0).take(ny),
+                    d3.par_chunks_mut(w).skip(o[3].0).take(ny),
+                    d4.par_chunks_mut(w).skip(o[4].0).take(ny),
+                    d5.par_chunks_mut(w).skip(o[5].0).take(ny),
+                    d6.par_chunks_mut(w).skip(o[6].0).take(ny),
+                    d7.par_chunks_mut(w).skip(o[7].0).take(ny),
+                    d8.par_chunks_mut(w).skip(o[8].0).take(ny),
+                    force.par_chunks(nx),
+                )
+                    .into_par_iter()
+                    .with_min_len(min_rows)
+                    .for_each(|(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr)| {
+                        call!(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr);
+                    });
+            }
+        }
+    }
+
+    /// Fill the density and velocity fields from the current populations and body force:
+    /// ρ = Σ f_i, u = (Σ f_i e_i + s F)/ρ with s = `F::VELOCITY_SHIFT` (½ for Guo).
+    pub fn compute_macroscopic(&mut self) {
+        let lat = self.lattice;
+        let pdfs = &self.pdfs;
+        let force = &self.force;
+        let shift = F::VELOCITY_SHIFT;
+        let fill_row = |j: usize, rho: &mut [f64], u: &mut [Vec2]| {
+            for i in 0..lat.nx {
+                let f = pdfs.node(i, j);
+                let r: f64 = f.iter().sum();
+                let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
+                let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
+                let fv = if F::ENABLED { force[j * lat.nx + i] } else { Vec2::zeros() };
+                rho[i] = r;
+                u[i] = Vec2::new((jx + shift * fv.x) / r, (jy + shift * fv.y) / r);
+            }
+        };
+        match self.threads {
+            Threads::Serial => {
+                for (j, (rr, ur)) in self.rho.chunks_mut(lat.nx).zip(self.u.chunks_mut(lat.nx)).enumerate() {
+                    fill_row(j, rr, ur);
+                }
+            }
+            #[cfg(feature = "parallel")]
+            Threads::Rayon => {
+                use rayon::prelude::*;
+                self.rho
+                    .par_chunks_mut(lat.nx)
+                    .zip(self.u.par_chunks_mut(lat.nx))
+                    .enumerate()
+                    .for_each(|(j, (rr, ur))| fill_row(j, rr, ur));
+            }
+        }
+    }
+
+    /// Check every population is finite and every density positive and every speed within the
+    /// Mach limit; names the first offending node.
+    pub fn check(&self) -> Result<(), LbmError> {
+        let lat = self.lattice;
+        let limit = self.mach_limit * CS2.sqrt();
+        for j in 0..lat.ny {
+            for i in 0..lat.nx {
+                let f = self.pdfs.node(i, j);
+                let r: f64 = f.iter().sum();
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(LbmError::NonFinite { step: self.step, x: i, y: j });
+                }
+                let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
+                let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
+                let speed = (jx * jx + jy * jy).sqrt() / r;
+                if !speed.is_finite() {
+                    return Err(LbmError::NonFinite { step: self.step, x: i, y: j });
+                }
+                if speed > limit {
+                    return Err(LbmError::MachNumber {
+                        what: "flow velocity",
+                        speed,
+                        mach: speed / CS2.sqrt(),
+                        limit: self.mach_limit,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Deviatoric (viscous) stress at node (i, j) from the non-equilibrium populations
+    /// (physics.md §3.3; Krüger et al. 2017 §6.2):
+    /// σ′ = −(1 − ω⁺/2) [Π^neq + ½(F u + u F)], Π^neq = Σ_i (f_i − f_i^eq) e_i e_i,
+    /// with ρ, u (force-shifted) from the current populations and force. In Chapman–Enskog
+    /// terms σ′ = ρν(∇u + ∇uᵀ).
+    pub fn deviatoric_stress(&self, i: usize, j: usize) -> Matrix2<f64> {
+        let f = self.pdfs.node(i, j);
+        let rho: f64 = f.iter().sum();
+        let fv = if F::ENABLED { self.force[self.lattice.index(i, j)] } else { Vec2::zeros() };
+        let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
+        let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
+        let ux = (jx + F::VELOCITY_SHIFT * fv.x) / rho;
+        let uy = (jy + F::VELOCITY_SHIFT * fv.y) / rho;
+        let mut feq = [0.0; Q];
+        equilibrium(rho, ux, uy, &mut feq);
+        let mut pi = Matrix2::zeros();
+        for q in 0..Q {
+            let d = f[q] - feq[q];
+            let (ex, ey) = (C[q][0] as f64, C[q][1] as f64);
+            pi[(0, 0)] += d * ex * ex;
+            pi[(0, 1)] += d * ex * ey;
+            pi[(1, 1)] += d * ey * ey;
+        }
+        pi[(1, 0)] = pi[(0, 1)];
+        let u = Vec2::new(ux, uy);
+        let fu = (fv * u.transpose() + u * fv.transpose()) * 0.5;
+        -(1.0 - 0.5 * self.collision.rates().even) * (pi + fu)
+    }
+
+    /// Pressure p = c_s² ρ at node (i, j) from the last computed density field.
+    pub fn pressure(&self, i: usize, j: usize) -> f64 {
+        CS2 * self.rho[self.lattice.index(i, j)]
+    }
+
+    /// Total mass Σ_nodes Σ_i f_i.
+    pub fn mass(&self) -> f64 {
+        let lat = self.lattice;
+        (0..lat.ny).map(|j| (0..lat.nx).map(|i| self.pdfs.node(i, j).iter().sum::<f64>()).sum::<f64>()).sum()
+    }
+
+    /// Lattice shape.
+    pub fn lattice(&self) -> Lattice {
+        self.lattice
+    }
+    /// The collision operator.
+    pub fn collision(&self) -> &C {
+        &self.collision
+    }
+    /// The forcing scheme.
+    pub fn forcing(&self) -> &F {
+        &self.forcing
+    }
+    /// Kinematic viscosity ν = (τ − ½)/3 (lattice units).
+    pub fn viscosity(&self) -> f64 {
+        self.collision.viscosity()
+    }
+    /// Steps taken since construction (or since the restored checkpoint's origin).
+    pub fn time_step(&self) -> u64 {
+        self.step
+    }
+    /// Density field ρ (index `j·nx + i`) as of the last [`Solver::compute_macroscopic`].
+    pub fn density(&self) -> &[f64] {
+        &self.rho
+    }
+    /// Velocity field u (force-shifted) as of the last [`Solver::compute_macroscopic`].
+    pub fn velocity(&self) -> &[Vec2] {
+        &self.u
+    }
+    /// Body-force density field F (read by the next step; the caller clears and fills it).
+    pub fn body_force(&self) -> &[Vec2] {
+        &self.force
+    }
+    /// Mutable body-force density field.
+    pub fn body_force_mut(&mut self) -> &mut [Vec2] {
+        &mut self.force
+    }
+    /// Set the body force to zero everywhere.
+    pub fn clear_body_force(&mut self) {
+        self.force.fill(Vec2::zeros());
+    }
+    /// Disjoint borrows for one coupling pass: density and velocity to read, body force to write.
+    pub fn coupling_fields(&mut self) -> (&[f64], &[Vec2], &mut [Vec2]) {
+        (&self.rho, &self.u, &mut self.force)
+    }
+    /// The population storage (read-only).
+    pub fn pdfs(&self) -> &PdfField {
+        &self.pdfs
+    }
+    /// Post-streaming populations of node (i, j).
+    pub fn populations(&self, i: usize, j: usize) -> [f64; Q] {
+        self.pdfs.node(i, j)
+    }
+    /// Overwrite the post-streaming populations of node (i, j).
+    pub fn set_populations(&mut self, i: usize, j: usize, f: &[f64; Q]) {
+        self.pdfs.set_node(i, j, f);
+    }
+
+    /// A copy of the evolving state, for checkpoints.
+    pub fn state(&self) -> SolverState {
+        SolverState {
+            lattice: self.lattice,
+            step: self.step,
+            pdfs: self.pdfs.clone(),
+            force: self.force.clone(),
+            rho: self.rho.clone(),
+            u: self.u.clone(),
+        }
+    }
+
+    /// Restore a state taken with [`Solver::state`] from a solver with the same lattice. The
+    /// continuation is bitwise identical to the original run.
+    pub fn restore_state(&mut self, state: SolverState) -> Result<(), LbmError> {
+        let n = self.lattice.len();
+        if state.lattice != self.lattice {
+            return Err(LbmError::StateMismatch(format!(
+                "lattice {:?} differs from the solver's {:?}",
+                state.lattice, self.lattice
+            )));
+        }
+        let storage = (self.lattice.nx + 2) * (self.lattice.ny + 2);
+        if state.force.len() != n
+            || state.rho.len() != n
+            || state.u.len() != n
+            || state.pdfs.data.iter().any(|d| d.len() != storage)
+        {
+            return Err(LbmError::StateMismatch("field lengths differ from the lattice".into()));
+        }
+        self.step = state.step;
+        self.pdfs = state.pdfs;
+        self.force = state.force;
+        self.rho = state.rho;
+        self.u = state.u;
+        Ok(())
+    }
+}
