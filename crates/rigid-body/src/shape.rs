@@ -12,11 +12,12 @@
 //! * **rectangle** `b × h`: vertices at the four corners, each side of length `L` split into
 //!   `n = max(1, round(L/ds))` equal segments; the chain starts at the lower-left corner `(−b/2, −h/2)` and runs
 //!   counter-clockwise (bottom, right, top, left side);
-//! * **disk** of radius `R`: `n = max(8, round(2πR/ds))` vertices `(R cos θ_k, R sin θ_k)`, `θ_k = 2πk/n`, starting
+//! * **disk** of radius `R`: `n = max(3, round(2πR/ds))` vertices `(R cos θ_k, R sin θ_k)`, `θ_k = 2πk/n`, starting
 //!   at angle 0;
-//! * **ellipse** with semi-axes `a` (x) and `b` (y): `n = max(8, round(P/ds))` vertices at equal parameter angle,
-//!   `(a cos θ_k, b sin θ_k)`, `θ_k = 2πk/n`, with `P` Ramanujan's second perimeter approximation
-//!   (see [`Shape2::perimeter`]);
+//! * **ellipse** with semi-axes `a` (x) and `b` (y): `n = max(3, round(P/ds))` vertices at **equal arc length** on
+//!   the curve `(a cos t, b sin t)`, starting at `t = 0`. The arc length is tabulated on a polyline of
+//!   `M = 20 000` equal parameter steps (`M = 8n` if `4n > 20 000`), `P` is the table's total, and vertex `k` sits
+//!   at the parameter found by linear interpolation in the table at arc length `kP/n`;
 //! * **polygon**: each edge of length `L` split into `n = max(1, round(L/ds))` equal segments, starting at the first
 //!   vertex given to [`Shape2::polygon`].
 //!
@@ -377,7 +378,8 @@ impl Shape2 {
         }
     }
 
-    /// Perimeter `P` \[length\] used by the spacing rule.
+    /// Perimeter `P` \[length\] of the exact shape (the spacing rule of the ellipse uses its arc-length table
+    /// instead, which agrees to about 10⁻⁸ relative).
     ///
     /// Disk `2πR`; rectangle `2(b + h)`; polygon the sum of edge lengths; ellipse by Ramanujan's second
     /// approximation `P ≈ π(a + b)[1 + 3η/(10 + √(4 − 3η))]`, `η = ((a − b)/(a + b))²` (relative error below 4·10⁻⁵
@@ -425,7 +427,7 @@ impl Shape2 {
         let mut out = Vec::new();
         match self {
             Self::Disk { radius } => {
-                let n = count(2.0 * PI * radius, 8)?;
+                let n = count(2.0 * PI * radius, 3)?;
                 out.extend((0..n).map(|k| {
                     let t = 2.0 * PI * k as f64 / n as f64;
                     Vec2::new(radius * t.cos(), radius * t.sin())
@@ -435,11 +437,13 @@ impl Shape2 {
                 semi_axis_x: a,
                 semi_axis_y: b,
             } => {
-                let n = count(self.perimeter(), 8)?;
-                out.extend((0..n).map(|k| {
-                    let t = 2.0 * PI * k as f64 / n as f64;
-                    Vec2::new(a * t.cos(), b * t.sin())
-                }));
+                let curve = |t: f64| Vec2::new(a * t.cos(), b * t.sin());
+                let mut table = arc_length_table(curve, ELLIPSE_TABLE_INTERVALS);
+                let n = count(table[ELLIPSE_TABLE_INTERVALS], 3)?;
+                if 4 * n > ELLIPSE_TABLE_INTERVALS {
+                    table = arc_length_table(curve, 8 * n);
+                }
+                resample_equal_arc_length(curve, &table, n, &mut out);
             }
             Self::Rectangle { width, height } => {
                 let (hb, hh) = (0.5 * width, 0.5 * height);
@@ -457,6 +461,45 @@ impl Shape2 {
             return Err(too_fine());
         }
         Ok(out)
+    }
+}
+
+/// Parameter intervals of the arc-length table of the ellipse sampler (module doc).
+const ELLIPSE_TABLE_INTERVALS: usize = 20_000;
+
+/// Cumulative arc length `s_j` of the polyline through `curve(2πj/m)`, `j = 0..=m`.
+fn arc_length_table(curve: impl Fn(f64) -> Vec2, m: usize) -> Vec<f64> {
+    let mut s = Vec::with_capacity(m + 1);
+    s.push(0.0);
+    let mut prev = curve(0.0);
+    let mut acc = 0.0;
+    for j in 1..=m {
+        let p = curve(2.0 * PI * j as f64 / m as f64);
+        acc += (p - prev).norm();
+        s.push(acc);
+        prev = p;
+    }
+    s
+}
+
+/// Appends `n` points of `curve` at arc lengths `kP/n` (linear interpolation of the parameter in `table`).
+fn resample_equal_arc_length(curve: impl Fn(f64) -> Vec2, table: &[f64], n: usize, out: &mut Vec<Vec2>) {
+    let m = table.len() - 1;
+    let total = table[m];
+    out.reserve(n);
+    let mut j = 0usize;
+    for k in 0..n {
+        let target = total * k as f64 / n as f64;
+        while j + 1 < m && table[j + 1] < target {
+            j += 1;
+        }
+        let seg = table[j + 1] - table[j];
+        let frac = if seg > 0.0 {
+            ((target - table[j]) / seg).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        out.push(curve(2.0 * PI * (j as f64 + frac) / m as f64));
     }
 }
 
@@ -509,7 +552,7 @@ mod tests {
 
     #[test]
     fn minimum_vertex_counts() {
-        assert_eq!(Shape2::disk(1.0).unwrap().boundary_vertices(100.0).unwrap().len(), 8);
+        assert_eq!(Shape2::disk(1.0).unwrap().boundary_vertices(100.0).unwrap().len(), 3);
         assert_eq!(
             Shape2::rectangle(1.0, 1.0)
                 .unwrap()

@@ -38,7 +38,7 @@ fn rectangle_markers_follow_the_membrane_rule() {
 }
 
 #[test]
-fn disk_and_ellipse_vertices_at_equal_parameter_angle() {
+fn disk_vertices_at_equal_angle_and_ellipse_at_equal_arc_length() {
     let (r, ds) = (5.0, 1.0);
     let body = RigidBody2::builder(Shape2::disk(r).unwrap()).spacing(ds).build().unwrap();
     let n = (2.0 * PI * r / ds).round() as usize;
@@ -49,13 +49,37 @@ fn disk_and_ellipse_vertices_at_equal_parameter_angle() {
     }
     let (a, b) = (6.0, 2.0);
     let e = RigidBody2::builder(Shape2::ellipse(a, b).unwrap()).spacing(0.5).build().unwrap();
-    // Ramanujan II for a = 6, b = 2: P = 26.7298..., n = round(P/0.5) = 53.
-    let n = e.vertex_positions().len();
+    // Perimeter of the 6 × 2 ellipse: 26.7298 (series in `ellipse_perimeter_matches_series_reference`),
+    // n = round(26.73/0.5) = 53.
+    let v = e.vertex_positions();
+    let n = v.len();
     assert_eq!(n, 53);
-    for (k, p) in e.vertex_positions().iter().enumerate() {
-        let t = 2.0 * PI * k as f64 / n as f64;
-        assert!((p.coords - Vec2::new(a * t.cos(), b * t.sin())).norm() < 1e-12);
+    assert_eq!(v[0], Pt2::new(a, 0.0), "ellipse chain starts at parameter 0");
+    for p in v {
+        let on = (p.x / a).powi(2) + (p.y / b).powi(2);
+        assert!((on - 1.0).abs() < 1e-12, "vertex {p:?} off the ellipse");
     }
+    // Equal arc length: measure each arc by fine quadrature of |γ'(t)| between consecutive vertices.
+    let param = |p: &Pt2| (p.y / b).atan2(p.x / a).rem_euclid(2.0 * PI);
+    let arc = |t0: f64, t1: f64| {
+        let m = 2000;
+        let h = (t1 - t0) / m as f64;
+        (0..m).map(|j| {
+            let t = t0 + (j as f64 + 0.5) * h;
+            (a * a * t.sin().powi(2) + b * b * t.cos().powi(2)).sqrt() * h
+        }).sum::<f64>()
+    };
+    let arcs: Vec<f64> = (0..n)
+        .map(|k| {
+            let t0 = param(&v[k]);
+            let mut t1 = param(&v[(k + 1) % n]);
+            if t1 <= t0 { t1 += 2.0 * PI; }
+            arc(t0, t1)
+        })
+        .collect();
+    let mean = arcs.iter().sum::<f64>() / n as f64;
+    let spread = arcs.iter().map(|s| (s - mean).abs()).fold(0.0, f64::max) / mean;
+    assert!(spread < 1e-5, "ellipse arcs not equal: relative spread {spread}");
 }
 
 #[test]
