@@ -1,0 +1,297 @@
+//! Coupled validation with `lbm-core` and `ibm-mls` (dev-dependencies only; the production glue lives in
+//! `capillary-cases`): a neutrally buoyant, free circular cylinder at the centre of a plane Couette flow spins at
+//! `ω = −γ̇/2` and does not migrate across the channel.
+//!
+//! Reference: a torque-free circular cylinder in simple shear at vanishing Reynolds number rotates with half the
+//! fluid vorticity, `ω = −γ̇/2` for `u_x = γ̇ (y − H/2)` (Stokes flow; e.g. Jeffery 1922 for the circle as the
+//! equal-axes ellipse). Confinement corrections at `D/W ≤ 0.125` and inertial corrections at `Re_p ≤ 0.1` are below
+//! the 3 % tolerance of the task.
+//!
+//! Coupled step (one of the orders allowed by style.md §4; half-shift direct forcing, γ = 2):
+//! 1. markers at the current pose, desired velocities `v + ω × r`;
+//! 2. clear the fluid force, `compute_macroscopic()` (unforced `u*`), `Ibm::couple` → force field + reactions;
+//! 3. fluid step with the Guo source;
+//! 4. body load, one of [`LoadMethod`]; `RigidBody2::integrate(1)` (BDF2) clears it.
+
+use ibm_mls::{
+    DirectForcingScheme, Element, ElementLoad, GridForceMut, GridShape, GridView, Ibm, IbmConfig,
+    LagrangianBody, MarkerForcing, MlsExponential, ProbeParams, probe_loads_into,
+};
+use lbm_core::boundary::{Edge, ZouHeWall};
+use lbm_core::{Bgk, Guo, Lattice, Solver, Threads};
+use rigid_body::{InternalMomentumRate, Pt2, RigidBody2, Shape2, Vec2};
+
+/// One-step borrowing adapter of a rigid body to the IBM (the pattern of style.md §1).
+struct RigidMarkers<'a> {
+    body: &'a RigidBody2,
+    reactions: &'a mut [Vec2],
+}
+
+impl LagrangianBody for RigidMarkers<'_> {
+    fn marker_positions(&self) -> &[Pt2] {
+        self.body.marker_positions()
+    }
+    fn marker_weights(&self) -> &[f64] {
+        self.body.marker_weights()
+    }
+    fn forcing(&self) -> MarkerForcing<'_> {
+        MarkerForcing::Velocity(self.body.marker_velocities())
+    }
+    fn receive_velocities(&mut self, _u: &[Vec2]) {}
+    fn receive_forces(&mut self, f: &[Vec2]) {
+        self.reactions.copy_from_slice(f);
+    }
+}
+
+/// How the hydrodynamic load on the body is obtained.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum LoadMethod {
+    /// The study's normal probes at 1.2 Δx (physics.md §5.6), the outer-surface stress: true mass.
+    Probe,
+    /// Direct-forcing reaction plus the rate of change of the enclosed fluid momentum (Kempe & Fröhlich 2012):
+    /// the outer-surface load, true mass.
+    ReactionPlusInternal,
+}
+
+struct Case {
+    radius: f64,
+    /// Channel width W = H = ny − 1 in units of the diameter.
+    width_over_d: f64,
+    /// Particle Reynolds number γ̇ D²/ν.
+    re_p: f64,
+    tau: f64,
+    /// Steps, in units of the viscous time D²/ν.
+    viscous_times: f64,
+    method: LoadMethod,
+}
+
+struct Outcome {
+    /// ω/(−γ̇/2) over the final window (last 40 % of the run): mean, min, max.
+    omega_mean: f64,
+    omega_min: f64,
+    omega_max: f64,
+    /// max |y − y0|/D over the whole run.
+    max_drift_y: f64,
+    /// mean v_x/U_wall over the final window.
+    mean_vx: f64,
+    steps: usize,
+    /// ω/(−γ̇/2) every 100 steps.
+    omega_history: Vec<f64>,
+}
+
+fn run(case: &Case) -> Outcome {
+    let d = 2.0 * case.radius;
+    let h = (case.width_over_d * d).round();
+    let ny = h as usize + 1;
+    let nx = (2.0 * h) as usize; // periodic length 2W: images 2W apart
+    let nu = (case.tau - 0.5) / 3.0;
+    let gamma_dot = case.re_p * nu / (d * d);
+    let u_wall = 0.5 * gamma_dot * h;
+    let lattice = Lattice::channel(nx, ny, true);
+    let mut fluid = Solver::new(lattice, Bgk::new(case.tau).unwrap(), Guo).unwrap();
+    fluid.set_threads(Threads::Serial);
+    fluid
+        .add_boundary(Box::new(ZouHeWall::new(Edge::South, Vec2::new(-u_wall, 0.0))))
+        .unwrap();
+    fluid
+        .add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(u_wall, 0.0))))
+        .unwrap();
+    fluid
+        .initialize_equilibrium(|_, j| (1.0, Vec2::new(gamma_dot * (j as f64 - 0.5 * h), 0.0)))
+        .unwrap();
+
+    let centre = Pt2::new(0.5 * nx as f64, 0.5 * h);
+    let mut body = RigidBody2::builder(Shape2::disk(case.radius).unwrap())
+        .density(1.0) // neutrally buoyant, ρ_p = ρ0
+        .centroid(centre)
+        .spacing(1.0)
+        .build()
+        .unwrap();
+    let n = body.markers().len();
+    let shape = GridShape { nx, ny, periodic_x: true, periodic_y: false };
+    let kernel = MlsExponential::default();
+    let mut ibm = Ibm::new(
+        kernel,
+        IbmConfig { scheme: DirectForcingScheme::HalfShift, iterations: 3, ..IbmConfig::default() },
+    )
+    .unwrap();
+    let probe = ProbeParams::new(nu).unwrap();
+    let mut reactions = vec![Vec2::zeros(); n];
+    let mut elements = vec![Element { centroid: Pt2::origin(), normal: Vec2::zeros(), length: 1.0 }; n];
+    let mut loads = vec![ElementLoad::default(); n];
+    let mut element_forces = vec![Vec2::zeros(); n];
+    let mut internal = InternalMomentumRate::new();
+
+    let steps = (case.viscous_times * d * d / nu).round() as usize;
+    let mut omega_history = Vec::with_capacity(steps / 100 + 1);
+    let window_start = steps - (2 * steps) / 5;
+    let (mut sum_omega, mut sum_vx, mut omega_min, mut omega_max, mut max_drift_y) =
+        (0.0, 0.0, f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for step in 0..steps {
+        // 1–2: direct forcing towards v + ω × r
+        fluid.clear_body_force();
+        fluid.compute_macroscopic();
+        {
+            let (rho, u, force) = fluid.coupling_fields();
+            let grid = GridView { shape, rho, u };
+            let mut adapter = RigidMarkers { body: &body, reactions: &mut reactions };
+            ibm.couple(&mut [&mut adapter], &grid, &mut GridForceMut { shape, force }).unwrap();
+        }
+        // 3: fluid step
+        fluid.step().unwrap();
+        fluid.compute_macroscopic();
+        // 4: load
+        match case.method {
+            LoadMethod::Probe => {
+                for (l, e) in elements.iter_mut().enumerate() {
+                    *e = Element {
+                        centroid: body.marker_positions()[l],
+                        normal: body.marker_normals()[l],
+                        length: body.marker_weights()[l],
+                    };
+                }
+                let (rho, u) = (fluid.density(), fluid.velocity());
+                let grid = GridView { shape, rho, u };
+                probe_loads_into(ibm.kernel(), &grid, &elements, None, &probe, body.centroid(), &mut loads)
+                    .unwrap();
+                for (f, ld) in element_forces.iter_mut().zip(&loads) {
+                    *f = ld.force();
+                }
+                body.accumulate_marker_forces(&element_forces).unwrap();
+            }
+            LoadMethod::ReactionPlusInternal => {
+                body.accumulate_marker_forces(&reactions).unwrap();
+                // Momentum of the fluid enclosed by the cylinder, about the centroid, with a smooth volume fraction
+                // w = clamp(R + ½ − r, 0, 1) per node (a sharp r < R test switches nodes on and off as the body
+                // moves by 10⁻⁵ Δx, which the time derivative turns into load spikes).
+                let (rho, u) = (fluid.density(), fluid.velocity());
+                let c = body.centroid();
+                let (mut p, mut l_ang) = (Vec2::zeros(), 0.0);
+                let reach = case.radius + 1.0;
+                let (i0, i1) = ((c.x - reach).floor() as usize, (c.x + reach).ceil() as usize);
+                let (j0, j1) = ((c.y - reach).floor() as usize, (c.y + reach).ceil() as usize);
+                for j in j0..=j1 {
+                    for i in i0..=i1 {
+                        let r = Vec2::new(i as f64 - c.x, j as f64 - c.y);
+                        let w = (case.radius + 0.5 - r.norm()).clamp(0.0, 1.0);
+                        if w > 0.0 {
+                            let k = j * nx + i;
+                            let m = w * rho[k] * u[k];
+                            p += m;
+                            l_ang += r.x * m.y - r.y * m.x;
+                        }
+                    }
+                }
+                let (dp, dl) = internal.update(p, l_ang, 1.0).unwrap();
+                body.add_force(dp).unwrap();
+                body.add_torque(dl).unwrap();
+            }
+        }
+        body.integrate(1.0).unwrap();
+        let ratio = body.omega() / (-0.5 * gamma_dot);
+        max_drift_y = max_drift_y.max((body.centroid().y - centre.y).abs() / d);
+        if step >= window_start {
+            sum_omega += ratio;
+            sum_vx += body.velocity().x / u_wall;
+            omega_min = omega_min.min(ratio);
+            omega_max = omega_max.max(ratio);
+        }
+        if step % 100 == 0 {
+            omega_history.push(body.omega() / (-0.5 * gamma_dot));
+        }
+    }
+    let window = (steps - window_start) as f64;
+    Outcome {
+        omega_mean: sum_omega / window,
+        omega_min,
+        omega_max,
+        max_drift_y,
+        mean_vx: sum_vx / window,
+        steps,
+        omega_history,
+    }
+}
+
+/// Tolerances: spin within 3 % (task), bounded cross-stream excursion below `max_drift` D, streamwise velocity of
+/// the centreline particle below 1 % of the wall speed.
+fn check(case: &Case, label: &str, max_drift: f64) -> Outcome {
+    let t0 = std::time::Instant::now();
+    let o = run(case);
+    let secs = t0.elapsed().as_secs_f64();
+    println!(
+        "{label}: R = {}, D/W = {:.4}, Re_p = {}, {:?}, {} steps, {secs:.1} s: ω/(−γ̇/2) mean {:.5} [min {:.5}, max {:.5}] \
+         over the last 40 %; max |Δy|/D = {:.2e}; mean v_x/U_w = {:.2e}",
+        case.radius,
+        1.0 / case.width_over_d,
+        case.re_p,
+        case.method,
+        o.steps,
+        o.omega_mean,
+        o.omega_min,
+        o.omega_max,
+        o.max_drift_y,
+        o.mean_vx
+    );
+    println!(
+        "  ω/(−γ̇/2) every 100 steps: {:?}",
+        o.omega_history.iter().map(|w| (w * 1e4).round() / 1e4).collect::<Vec<_>>()
+    );
+    for (what, value) in [("time-mean", o.omega_mean), ("minimum", o.omega_min), ("maximum", o.omega_max)] {
+        assert!(
+            (value - 1.0).abs() < 0.03,
+            "{label}: {what} spin ω/(−γ̇/2) = {value} over the final window not within 3% of 1 \
+             (torque-free cylinder in Stokes shear, ω = −γ̇/2)"
+        );
+    }
+    assert!(
+        o.max_drift_y < max_drift,
+        "{label}: cross-stream excursion max |Δy| = {} D ≥ {max_drift} D (centreline is a symmetry line: no migration)",
+        o.max_drift_y
+    );
+    assert!(
+        o.mean_vx.abs() < 0.01,
+        "{label}: mean streamwise velocity {} U_w ≥ 1% (fluid at rest on the centreline)",
+        o.mean_vx
+    );
+    o
+}
+
+// R = 4 gives 25 markers (odd), so the marker chain is not point-symmetric and a cross-stream force can exist:
+// the drift check is not satisfied by symmetry alone. D/W = 0.125, Re_p = γ̇D²/ν = 0.1, 10 viscous times D²/ν.
+
+#[test]
+fn free_cylinder_in_couette_spins_at_half_shear_rate_reaction_loads() {
+    check(
+        &Case {
+            radius: 4.0,
+            width_over_d: 8.0,
+            re_p: 0.1,
+            tau: 1.0,
+            viscous_times: 10.0,
+            method: LoadMethod::ReactionPlusInternal,
+        },
+        "CI reaction + internal momentum",
+        5e-4,
+    );
+}
+
+#[test]
+fn free_cylinder_in_couette_spins_at_half_shear_rate_probe_loads() {
+    check(
+        &Case { radius: 4.0, width_over_d: 8.0, re_p: 0.1, tau: 1.0, viscous_times: 10.0, method: LoadMethod::Probe },
+        "CI probe",
+        5e-3,
+    );
+}
+
+#[test]
+#[ignore = "finer and longer: R = 8, D/W = 0.1, Re_p = 0.05, 12 viscous times (~25k steps on 321×161 nodes, about 1–2 min in release)"]
+fn free_cylinder_in_couette_fine() {
+    for method in [LoadMethod::ReactionPlusInternal, LoadMethod::Probe] {
+        check(
+            &Case { radius: 8.0, width_over_d: 10.0, re_p: 0.05, tau: 1.0, viscous_times: 12.0, method },
+            "fine",
+            5e-3,
+        );
+    }
+}
