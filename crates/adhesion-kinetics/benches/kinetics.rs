@@ -14,7 +14,9 @@ use std::hint::black_box;
 fn setup(n: usize, mode: KineticsMode<Dembo>) -> (BondPopulation<Dembo>, Vec<Pt2>, Substrate) {
     let spring = BondSpring::with_half_rest_length(0.01, 25.0).unwrap();
     let vertices: Vec<Pt2> = (0..n).map(|i| Pt2::new(i as f64, 15.0)).collect();
-    let ligands: Vec<Ligand> = (0..n).map(|i| Ligand::new(i as u64, i, 0.0).unwrap()).collect();
+    let ligands: Vec<Ligand> = (0..n)
+        .map(|i| Ligand::new(i as u64, i, 0.0).unwrap())
+        .collect();
     let pop = BondPopulation::new(mode, spring, ligands, n, 7).unwrap();
     (pop, vertices, Substrate::bottom(0.0).unwrap())
 }
@@ -24,7 +26,10 @@ fn kinetics(c: &mut Criterion) {
     let mut group = c.benchmark_group("kinetics_step");
     for &n in &[10usize, 100, 1_000, 10_000] {
         group.throughput(Throughput::Elements(n as u64));
-        for (name, mode) in [("dembo", KineticsMode::Kinetic(law)), ("permanent", KineticsMode::Permanent)] {
+        for (name, mode) in [
+            ("dembo", KineticsMode::Kinetic(law)),
+            ("permanent", KineticsMode::Permanent),
+        ] {
             let (mut pop, vertices, substrate) = setup(n, mode);
             let mut forces = vec![Vec2::zeros(); n];
             let mut step = 0u64;
@@ -35,9 +40,12 @@ fn kinetics(c: &mut Criterion) {
             }
             group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
                 b.iter(|| {
-                    let r = pop.update(step, 1.0, black_box(&vertices), &substrate).unwrap();
+                    let r = pop
+                        .update(step, 1.0, black_box(&vertices), &substrate)
+                        .unwrap();
                     step += 1;
-                    pop.accumulate_forces(&vertices, &substrate, &mut forces).unwrap();
+                    pop.accumulate_forces(&vertices, &substrate, &mut forces)
+                        .unwrap();
                     black_box(r)
                 })
             });

@@ -33,7 +33,7 @@ pub enum AdhesionError {
         rate: &'static str,
         /// Rate value [1/time].
         value: f64,
-        /// Time step [time].
+        /// Time step \[time\].
         dt: f64,
         /// Product k·dt (dimensionless).
         k_dt: f64,
@@ -41,7 +41,7 @@ pub enum AdhesionError {
         limit: f64,
         /// Ligand whose rate was too large.
         ligand_id: u64,
-        /// Bond stretch y − λ at which the rate was evaluated [length].
+        /// Bond stretch y − λ at which the rate was evaluated \[length\].
         stretch: f64,
     },
 
@@ -52,7 +52,7 @@ pub enum AdhesionError {
         rate: &'static str,
         /// Value returned by the law.
         value: f64,
-        /// Stretch at which it was evaluated [length].
+        /// Stretch at which it was evaluated \[length\].
         stretch: f64,
     },
 
@@ -68,7 +68,9 @@ pub enum AdhesionError {
     },
 
     /// Two ligands share an id (ids key the random streams, so they must be unique).
-    #[error("ligand id {ligand_id} appears more than once; ids key the random streams and must be unique")]
+    #[error(
+        "ligand id {ligand_id} appears more than once; ids key the random streams and must be unique"
+    )]
     DuplicateLigandId {
         /// The repeated id.
         ligand_id: u64,
@@ -95,7 +97,9 @@ pub enum AdhesionError {
     },
 
     /// A bond refers to a wall the substrate does not have.
-    #[error("bond of ligand {ligand_id} refers to wall {wall}, but the substrate has {n_walls} walls")]
+    #[error(
+        "bond of ligand {ligand_id} refers to wall {wall}, but the substrate has {n_walls} walls"
+    )]
     WallOutOfRange {
         /// Ligand id.
         ligand_id: u64,
@@ -107,7 +111,9 @@ pub enum AdhesionError {
 
     /// `update` was called with a step index that is not larger than the previous one (the step index is the
     /// random counter, so reusing it would repeat the same draws).
-    #[error("step {step} is not after the last processed step {last}; step indices must strictly increase")]
+    #[error(
+        "step {step} is not after the last processed step {last}; step indices must strictly increase"
+    )]
     StepNotIncreasing {
         /// Step given.
         step: u64,
@@ -121,7 +127,11 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, Adhesi
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(AdhesionError::InvalidParameter { name, value, limit: "finite and >= 0" })
+        Err(AdhesionError::InvalidParameter {
+            name,
+            value,
+            limit: "finite and >= 0",
+        })
     }
 }
 
@@ -130,7 +140,11 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, AdhesionEr
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(AdhesionError::InvalidParameter { name, value, limit: "finite and > 0" })
+        Err(AdhesionError::InvalidParameter {
+            name,
+            value,
+            limit: "finite and > 0",
+        })
     }
 }
 
@@ -139,7 +153,11 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, AdhesionErro
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(AdhesionError::InvalidParameter { name, value, limit: "finite" })
+        Err(AdhesionError::InvalidParameter {
+            name,
+            value,
+            limit: "finite",
+        })
     }
 }
 
@@ -148,7 +166,11 @@ pub(crate) fn unit_closed(name: &'static str, value: f64) -> Result<f64, Adhesio
     if (0.0..=1.0).contains(&value) {
         Ok(value)
     } else {
-        Err(AdhesionError::InvalidParameter { name, value, limit: "in [0, 1]" })
+        Err(AdhesionError::InvalidParameter {
+            name,
+            value,
+            limit: "in [0, 1]",
+        })
     }
 }
 
@@ -167,6 +189,9 @@ mod tests {
         assert!(unit_closed("x", 1.0 + 1e-15).is_err());
         assert!(unit_closed("x", f64::NAN).is_err());
         let e = non_negative("k_r0", -2.0).unwrap_err();
-        assert_eq!(e.to_string(), "invalid parameter k_r0 = -2: must be finite and >= 0");
+        assert_eq!(
+            e.to_string(),
+            "invalid parameter k_r0 = -2: must be finite and >= 0"
+        );
     }
 }

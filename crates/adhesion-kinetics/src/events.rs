@@ -6,9 +6,9 @@
 pub enum EventKind {
     /// A free ligand bound to a wall receptor.
     Formed,
-    /// A bond ruptured, after living `lifetime` [time] and `updates` kinetics steps.
+    /// A bond ruptured, after living `lifetime` \[time\] and `updates` kinetics steps.
     Ruptured {
-        /// Time from formation to rupture, `t_rupture − t_formed` [time].
+        /// Time from formation to rupture, `t_rupture − t_formed` \[time\].
         lifetime: f64,
         /// Number of [`crate::BondPopulation::update`] calls from formation to rupture (≥ 1); for a bond formed
         /// before step 1 and broken in step k it is k, so with constant P_r it is geometric with mean 1/P_r.
@@ -26,14 +26,14 @@ pub struct BondEvent {
     pub wall: usize,
     /// Step index passed to the `update` call in which it happened.
     pub step: u64,
-    /// Population time at the end of that step [time] (the transition happened during the step).
+    /// Population time at the end of that step \[time\] (the transition happened during the step).
     pub time: f64,
     /// Formation or rupture (with the bond's lifetime).
     pub kind: EventKind,
 }
 
 impl BondEvent {
-    /// The bond lifetime [time] if this is a rupture.
+    /// The bond lifetime \[time\] if this is a rupture.
     pub fn lifetime(&self) -> Option<f64> {
         match self.kind {
             EventKind::Ruptured { lifetime, .. } => Some(lifetime),
@@ -76,7 +76,10 @@ impl EventLog {
 
     /// Number of formations recorded.
     pub fn n_formed(&self) -> usize {
-        self.events.iter().filter(|e| matches!(e.kind, EventKind::Formed)).count()
+        self.events
+            .iter()
+            .filter(|e| matches!(e.kind, EventKind::Formed))
+            .count()
     }
 
     /// Number of ruptures recorded.
@@ -84,7 +87,7 @@ impl EventLog {
         self.events.len() - self.n_formed()
     }
 
-    /// Lifetimes [time] of the ruptured bonds, in record order.
+    /// Lifetimes \[time\] of the ruptured bonds, in record order.
     pub fn lifetimes(&self) -> impl Iterator<Item = f64> + '_ {
         self.events.iter().filter_map(BondEvent::lifetime)
     }
@@ -92,7 +95,9 @@ impl EventLog {
     /// Mean lifetime of the ruptured bonds, `None` if none ruptured. Bonds still closed are not counted
     /// (right-censored), so this underestimates the mean when many bonds survive the run.
     pub fn mean_lifetime(&self) -> Option<f64> {
-        let (n, s) = self.lifetimes().fold((0usize, 0.0), |(n, s), l| (n + 1, s + l));
+        let (n, s) = self
+            .lifetimes()
+            .fold((0usize, 0.0), |(n, s), l| (n + 1, s + l));
         (n > 0).then(|| s / n as f64)
     }
 }
@@ -103,9 +108,18 @@ mod tests {
 
     #[test]
     fn log_counts_and_averages_lifetimes() {
-        let f = BondEvent { ligand_id: 1, wall: 0, step: 3, time: 3.0, kind: EventKind::Formed };
+        let f = BondEvent {
+            ligand_id: 1,
+            wall: 0,
+            step: 3,
+            time: 3.0,
+            kind: EventKind::Formed,
+        };
         let r = |l: f64| BondEvent {
-            kind: EventKind::Ruptured { lifetime: l, updates: l as u64 },
+            kind: EventKind::Ruptured {
+                lifetime: l,
+                updates: l as u64,
+            },
             ..f
         };
         let mut log = EventLog::new();

@@ -21,8 +21,8 @@
 //!   when in range and never break, no rates), `Off` (nothing at all).
 //!
 //! # Units
-//! Unit-agnostic: any consistent set of length, time and energy. Rates [1/time], lengths [length], σ
-//! [force/length = energy/length²], k_BT [energy], γ [length], forces [force]. In the coupled solver these are
+//! Unit-agnostic: any consistent set of length, time and energy. Rates [1/time], lengths \[length\], σ
+//! [force/length = energy/length²], k_BT \[energy\], γ \[length\], forces \[force\]. In the coupled solver these are
 //! lattice units (physics.md §2.1: σ_lu = σ̃ ν_lu²/N_H, rates × Δt_SI).
 //!
 //! # Reproducibility

@@ -32,7 +32,11 @@ impl Ligand {
     /// [`AdhesionError::InvalidParameter`] if `fraction` is not in `[0, 1]`.
     pub fn new(id: u64, element: usize, fraction: f64) -> Result<Self, AdhesionError> {
         unit_closed("ligand fraction", fraction)?;
-        Ok(Self { id, element, fraction })
+        Ok(Self {
+            id,
+            element,
+            fraction,
+        })
     }
 
     /// Site position on the chain `vertices` (caller guarantees `element < vertices.len()`).
@@ -40,7 +44,11 @@ impl Ligand {
     pub(crate) fn site(&self, vertices: &[Pt2]) -> Pt2 {
         let n = vertices.len();
         let a = vertices[self.element];
-        let b = vertices[if self.element + 1 == n { 0 } else { self.element + 1 }];
+        let b = vertices[if self.element + 1 == n {
+            0
+        } else {
+            self.element + 1
+        }];
         a + (b - a) * self.fraction
     }
 
@@ -48,7 +56,11 @@ impl Ligand {
     #[inline]
     pub(crate) fn spread(&self, force: Vec2, forces: &mut [Vec2]) {
         let n = forces.len();
-        let next = if self.element + 1 == n { 0 } else { self.element + 1 };
+        let next = if self.element + 1 == n {
+            0
+        } else {
+            self.element + 1
+        };
         forces[self.element] += force * (1.0 - self.fraction);
         forces[next] += force * self.fraction;
     }
@@ -101,7 +113,11 @@ pub fn ligands_from_density(
             for (k, e) in elements.into_iter().enumerate() {
                 let k = k as f64;
                 if ((k + 1.0) * rho_l).floor() > (k * rho_l).floor() {
-                    out.push(Ligand { id: e as u64, element: e, fraction });
+                    out.push(Ligand {
+                        id: e as u64,
+                        element: e,
+                        fraction,
+                    });
                 }
             }
         }
@@ -109,7 +125,11 @@ pub fn ligands_from_density(
             let mut rng = CounterRng::new(seed);
             for e in elements {
                 if rng.uniform(PATTERN_STREAM_BASE.wrapping_add(e as u64), 0) < rho_l {
-                    out.push(Ligand { id: e as u64, element: e, fraction });
+                    out.push(Ligand {
+                        id: e as u64,
+                        element: e,
+                        fraction,
+                    });
                 }
             }
         }
@@ -123,7 +143,14 @@ mod tests {
 
     #[test]
     fn regular_pattern_gives_floor_n_rho_evenly_spread_ligands() {
-        for &(n, rho) in &[(120usize, 0.5), (100, 0.3), (37, 0.7), (10, 1.0), (10, 0.0), (1000, 0.9)] {
+        for &(n, rho) in &[
+            (120usize, 0.5),
+            (100, 0.3),
+            (37, 0.7),
+            (10, 1.0),
+            (10, 0.0),
+            (1000, 0.9),
+        ] {
             let l = ligands_from_density(0..n, rho, LigandPattern::Regular, 0.5).unwrap();
             let expected = (n as f64 * rho).floor() as usize;
             assert_eq!(l.len(), expected, "n = {n}, ρ_L = {rho}: count ⌊nρ⌋");
@@ -143,7 +170,8 @@ mod tests {
         let n = 20_000usize;
         let rho = 0.3;
         let a = ligands_from_density(0..n, rho, LigandPattern::Random { seed: 9 }, 0.5).unwrap();
-        let b = ligands_from_density((0..n).rev(), rho, LigandPattern::Random { seed: 9 }, 0.5).unwrap();
+        let b = ligands_from_density((0..n).rev(), rho, LigandPattern::Random { seed: 9 }, 0.5)
+            .unwrap();
         let mut eb: Vec<usize> = b.iter().map(|l| l.element).collect();
         eb.sort_unstable();
         let ea: Vec<usize> = a.iter().map(|l| l.element).collect();
@@ -153,7 +181,13 @@ mod tests {
         // Binomial(n, ρ): standard error √(nρ(1−ρ)) = 64.8; 4σ bound.
         let se = (n as f64 * rho * (1.0 - rho)).sqrt();
         let dev = (a.len() as f64 - n as f64 * rho).abs();
-        assert!(dev < 4.0 * se, "count {} vs nρ = {}: |dev| {dev} > 4σ = {}", a.len(), n as f64 * rho, 4.0 * se);
+        assert!(
+            dev < 4.0 * se,
+            "count {} vs nρ = {}: |dev| {dev} > 4σ = {}",
+            a.len(),
+            n as f64 * rho,
+            4.0 * se
+        );
     }
 
     #[test]

@@ -57,7 +57,7 @@ pub enum BondState {
     Bound {
         /// Index of the wall in the [`Substrate`].
         wall: usize,
-        /// Population time at formation [time].
+        /// Population time at formation \[time\].
         formed_time: f64,
         /// Value of the update counter at formation.
         formed_update: u64,
@@ -85,7 +85,7 @@ pub struct PopulationState {
     pub last_step: Option<u64>,
     /// Number of `update` calls so far.
     pub updates: u64,
-    /// Population time: the sum of the `dt` of all updates [time].
+    /// Population time: the sum of the `dt` of all updates \[time\].
     pub time: f64,
 }
 
@@ -144,7 +144,11 @@ impl<R: RateLaw> BondPopulation<R> {
             law.validate()?;
         }
         if n_elements == 0 {
-            return Err(AdhesionError::LengthMismatch { what: "n_elements", got: 0, expected: 1 });
+            return Err(AdhesionError::LengthMismatch {
+                what: "n_elements",
+                got: 0,
+                expected: 1,
+            });
         }
         for l in &ligands {
             if l.element >= n_elements {
@@ -198,7 +202,7 @@ impl<R: RateLaw> BondPopulation<R> {
         Ok(self)
     }
 
-    /// One kinetics step `step` of length `dt` [time] with the body at `vertices` (length `n_elements`).
+    /// One kinetics step `step` of length `dt` \[time\] with the body at `vertices` (length `n_elements`).
     ///
     /// `step` is the random counter: it must strictly increase from call to call (it need not be contiguous,
     /// e.g. the fluid step index when kinetics runs every few fluid steps). Returns the counts; the events are
@@ -227,7 +231,12 @@ impl<R: RateLaw> BondPopulation<R> {
         self.pending.clear();
         if !matches!(self.mode, KineticsMode::Off) {
             self.check_vertices(vertices)?;
-            let input = StepInput { step, dt, vertices, substrate };
+            let input = StepInput {
+                step,
+                dt,
+                vertices,
+                substrate,
+            };
             if let Err(e) = self.decide(&input) {
                 self.pending.clear();
                 return Err(e);
@@ -242,14 +251,40 @@ impl<R: RateLaw> BondPopulation<R> {
             let bond = &mut self.state.bonds[i];
             match (tr, *bond) {
                 (Transition::Form(wall), BondState::Free) => {
-                    *bond = BondState::Bound { wall, formed_time: time, formed_update: updates };
-                    self.events.push(BondEvent { ligand_id: id, wall, step, time, kind: EventKind::Formed });
+                    *bond = BondState::Bound {
+                        wall,
+                        formed_time: time,
+                        formed_update: updates,
+                    };
+                    self.events.push(BondEvent {
+                        ligand_id: id,
+                        wall,
+                        step,
+                        time,
+                        kind: EventKind::Formed,
+                    });
                     formed += 1;
                 }
-                (Transition::Break, BondState::Bound { wall, formed_time, formed_update }) => {
+                (
+                    Transition::Break,
+                    BondState::Bound {
+                        wall,
+                        formed_time,
+                        formed_update,
+                    },
+                ) => {
                     *bond = BondState::Free;
-                    let kind = EventKind::Ruptured { lifetime: time - formed_time, updates: updates - formed_update };
-                    self.events.push(BondEvent { ligand_id: id, wall, step, time, kind });
+                    let kind = EventKind::Ruptured {
+                        lifetime: time - formed_time,
+                        updates: updates - formed_update,
+                    };
+                    self.events.push(BondEvent {
+                        ligand_id: id,
+                        wall,
+                        step,
+                        time,
+                        kind,
+                    });
                     ruptured += 1;
                 }
                 _ => debug_assert!(false, "transition does not match the state"),
@@ -260,7 +295,11 @@ impl<R: RateLaw> BondPopulation<R> {
         self.state.time = time;
         self.state.updates = updates;
         self.state.last_step = Some(step);
-        Ok(StepReport { formed, ruptured, n_bound: self.n_bound })
+        Ok(StepReport {
+            formed,
+            ruptured,
+            n_bound: self.n_bound,
+        })
     }
 
     /// Binds every free ligand whose site is in the capture window of a wall, deterministically and without
@@ -270,7 +309,11 @@ impl<R: RateLaw> BondPopulation<R> {
     ///
     /// # Errors
     /// [`AdhesionError::LengthMismatch`] (`vertices`), [`AdhesionError::NonFiniteSite`]; nothing changes on error.
-    pub fn bind_in_range(&mut self, vertices: &[Pt2], substrate: &Substrate) -> Result<usize, AdhesionError> {
+    pub fn bind_in_range(
+        &mut self,
+        vertices: &[Pt2],
+        substrate: &Substrate,
+    ) -> Result<usize, AdhesionError> {
         if matches!(self.mode, KineticsMode::Off) {
             return Ok(0);
         }
@@ -288,8 +331,11 @@ impl<R: RateLaw> BondPopulation<R> {
         let n = self.pending.len();
         for &(i, tr) in &self.pending {
             if let Transition::Form(wall) = tr {
-                self.state.bonds[i] =
-                    BondState::Bound { wall, formed_time: self.state.time, formed_update: self.state.updates };
+                self.state.bonds[i] = BondState::Bound {
+                    wall,
+                    formed_time: self.state.time,
+                    formed_update: self.state.updates,
+                };
             }
         }
         self.pending.clear();
@@ -341,12 +387,16 @@ impl<R: RateLaw> BondPopulation<R> {
         Ok(())
     }
 
-    /// Sum of the bond forces on the body [force] (diagnostic; same errors as
+    /// Sum of the bond forces on the body \[force\] (diagnostic; same errors as
     /// [`accumulate_forces`](Self::accumulate_forces)).
     ///
     /// # Errors
     /// As [`accumulate_forces`](Self::accumulate_forces).
-    pub fn total_force(&self, vertices: &[Pt2], substrate: &Substrate) -> Result<Vec2, AdhesionError> {
+    pub fn total_force(
+        &self,
+        vertices: &[Pt2],
+        substrate: &Substrate,
+    ) -> Result<Vec2, AdhesionError> {
         let mut total = Vec2::zeros();
         if matches!(self.mode, KineticsMode::Off) {
             return Ok(total);
@@ -366,13 +416,22 @@ impl<R: RateLaw> BondPopulation<R> {
         if vertices.len() == self.n_elements {
             Ok(())
         } else {
-            Err(AdhesionError::LengthMismatch { what: "vertices", got: vertices.len(), expected: self.n_elements })
+            Err(AdhesionError::LengthMismatch {
+                what: "vertices",
+                got: vertices.len(),
+                expected: self.n_elements,
+            })
         }
     }
 
     /// Phase 1 of `update`: fills `pending` from the state at the start of the step.
     fn decide(&mut self, input: &StepInput<'_>) -> Result<(), AdhesionError> {
-        let StepInput { step, dt, vertices, substrate } = *input;
+        let StepInput {
+            step,
+            dt,
+            vertices,
+            substrate,
+        } = *input;
         let sigma = self.spring.sigma;
         let limit = self.options.max_k_dt;
         let mut rng = CounterRng::new(self.state.seed);
@@ -447,7 +506,7 @@ impl<R> BondPopulation<R> {
         &self.events
     }
 
-    /// Population time: sum of all `dt` so far [time].
+    /// Population time: sum of all `dt` so far \[time\].
     pub fn time(&self) -> f64 {
         self.state.time
     }
@@ -499,7 +558,12 @@ impl<R> BondPopulation<R> {
         }
         non_negative("time", state.time)?;
         for b in &state.bonds {
-            if let BondState::Bound { formed_time, formed_update, .. } = *b {
+            if let BondState::Bound {
+                formed_time,
+                formed_update,
+                ..
+            } = *b
+            {
                 if !(formed_time.is_finite() && formed_time <= state.time) {
                     return Err(AdhesionError::InvalidParameter {
                         name: "formed_time",
@@ -537,13 +601,27 @@ fn checked_site(l: &Ligand, vertices: &[Pt2]) -> Result<Pt2, AdhesionError> {
     if x.x.is_finite() && x.y.is_finite() {
         Ok(x)
     } else {
-        Err(AdhesionError::NonFiniteSite { ligand_id: l.id, element: l.element })
+        Err(AdhesionError::NonFiniteSite {
+            ligand_id: l.id,
+            element: l.element,
+        })
     }
 }
 
 #[inline]
-fn checked_wall(substrate: &Substrate, wall: usize, ligand_id: u64) -> Result<&crate::Wall, AdhesionError> {
-    substrate.walls.get(wall).ok_or(AdhesionError::WallOutOfRange { ligand_id, wall, n_walls: substrate.len() })
+fn checked_wall(
+    substrate: &Substrate,
+    wall: usize,
+    ligand_id: u64,
+) -> Result<&crate::Wall, AdhesionError> {
+    substrate
+        .walls
+        .get(wall)
+        .ok_or(AdhesionError::WallOutOfRange {
+            ligand_id,
+            wall,
+            n_walls: substrate.len(),
+        })
 }
 
 /// First wall whose capture window contains `x`, with the gap.
@@ -565,12 +643,24 @@ fn checked_probability(
     stretch: f64,
 ) -> Result<f64, AdhesionError> {
     if k.is_nan() || k < 0.0 {
-        return Err(AdhesionError::InvalidRate { rate, value: k, stretch });
+        return Err(AdhesionError::InvalidRate {
+            rate,
+            value: k,
+            stretch,
+        });
     }
     let k_dt = k * dt;
     if k_dt <= limit {
         Ok(step_probability(k, dt))
     } else {
-        Err(AdhesionError::RateStepTooLarge { rate, value: k, dt, k_dt, limit, ligand_id, stretch })
+        Err(AdhesionError::RateStepTooLarge {
+            rate,
+            value: k,
+            dt,
+            k_dt,
+            limit,
+            ligand_id,
+            stretch,
+        })
     }
 }

@@ -16,11 +16,11 @@ use crate::error::{AdhesionError, non_negative, positive};
 /// Contract: for finite input both methods return a rate that is `≥ 0` (possibly `+∞` on overflow, which the
 /// population reports as [`AdhesionError::RateStepTooLarge`]); never NaN.
 pub trait RateLaw: Send + Sync {
-    /// Formation (forward) rate `k_f` [1/time] of a free ligand whose bond would have stretch `stretch` [length],
+    /// Formation (forward) rate `k_f` [1/time] of a free ligand whose bond would have stretch `stretch` \[length\],
     /// with spring constant `sigma` [force/length].
     fn k_on(&self, stretch: f64, sigma: f64) -> f64;
 
-    /// Rupture (reverse) rate `k_r` [1/time] of a bond at stretch `stretch` [length], spring constant `sigma`.
+    /// Rupture (reverse) rate `k_r` [1/time] of a bond at stretch `stretch` \[length\], spring constant `sigma`.
     fn k_off(&self, stretch: f64, sigma: f64) -> f64;
 
     /// Checks the law's parameters.
@@ -72,7 +72,7 @@ pub struct Dembo {
     pub k_r0: f64,
     /// Transition-state spring constant σ_ts [force/length], finite and ≥ 0.
     pub sigma_ts: f64,
-    /// Thermal energy k_BT [energy], finite and > 0 (k_BT(310 K) = 3.96×10⁻⁷ ρν²H, physics.md §1.2).
+    /// Thermal energy k_BT \[energy\], finite and > 0 (k_BT(310 K) = 3.96×10⁻⁷ ρν²H, physics.md §1.2).
     pub k_bt: f64,
 }
 
@@ -82,7 +82,12 @@ impl Dembo {
     /// # Errors
     /// [`AdhesionError::InvalidParameter`] if a rate or σ_ts is negative or not finite, or k_BT is not > 0.
     pub fn new(k_f0: f64, k_r0: f64, sigma_ts: f64, k_bt: f64) -> Result<Self, AdhesionError> {
-        let d = Self { k_f0, k_r0, sigma_ts, k_bt };
+        let d = Self {
+            k_f0,
+            k_r0,
+            sigma_ts,
+            k_bt,
+        };
         d.validate()?;
         Ok(d)
     }
@@ -126,7 +131,7 @@ impl RateLaw for Dembo {
 /// k_f    = k_f0  (constant inside the capture window)
 /// ```
 ///
-/// γ is the reactive compliance (distance to the transition state). [assumption] The force enters through its
+/// γ is the reactive compliance (distance to the transition state). \[assumption\] The force enters through its
 /// magnitude, so a compressed bond is weakened like a stretched one; the formation rate does not depend on the
 /// gap within the capture window.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -136,9 +141,9 @@ pub struct Bell {
     pub k_f0: f64,
     /// Unstressed rupture rate k_r0 [1/time], finite and ≥ 0.
     pub k_r0: f64,
-    /// Reactive compliance γ [length], finite and ≥ 0.
+    /// Reactive compliance γ \[length\], finite and ≥ 0.
     pub gamma: f64,
-    /// Thermal energy k_BT [energy], finite and > 0.
+    /// Thermal energy k_BT \[energy\], finite and > 0.
     pub k_bt: f64,
 }
 
@@ -148,12 +153,17 @@ impl Bell {
     /// # Errors
     /// [`AdhesionError::InvalidParameter`] if a rate or γ is negative or not finite, or k_BT is not > 0.
     pub fn new(k_f0: f64, k_r0: f64, gamma: f64, k_bt: f64) -> Result<Self, AdhesionError> {
-        let b = Self { k_f0, k_r0, gamma, k_bt };
+        let b = Self {
+            k_f0,
+            k_r0,
+            gamma,
+            k_bt,
+        };
         b.validate()?;
         Ok(b)
     }
 
-    /// Rupture rate at bond tension `force` [force]: `k_r0 exp(γ|F|/k_BT)`.
+    /// Rupture rate at bond tension `force` \[force\]: `k_r0 exp(γ|F|/k_BT)`.
     #[inline]
     pub fn k_off_at_force(&self, force: f64) -> f64 {
         self.k_r0 * (self.gamma * force.abs() / self.k_bt).exp()
@@ -229,7 +239,10 @@ mod tests {
         for &(k, dt) in &[(0.0, 1.0), (1e-12, 1.0), (0.3, 0.5), (5.0, 2.0)] {
             let p = step_probability(k, dt);
             let reference = 1.0 - f64::exp(-k * dt);
-            assert!((p - reference).abs() <= 1e-15, "P({k},{dt}) = {p} vs 1 − e^(−kΔt) = {reference}");
+            assert!(
+                (p - reference).abs() <= 1e-15,
+                "P({k},{dt}) = {p} vs 1 − e^(−kΔt) = {reference}"
+            );
         }
         // Small kΔt keeps relative precision: P ≈ kΔt − (kΔt)²/2.
         let p = step_probability(1e-12, 1.0);
@@ -259,14 +272,29 @@ mod tests {
     #[test]
     fn invalid_rate_parameters_are_rejected_by_name() {
         let e = Dembo::new(1.0, -1.0, 0.0, 1.0).unwrap_err();
-        assert!(matches!(e, AdhesionError::InvalidParameter { name: "k_r0", .. }), "{e}");
+        assert!(
+            matches!(e, AdhesionError::InvalidParameter { name: "k_r0", .. }),
+            "{e}"
+        );
         let e = Dembo::new(1.0, 1.0, 0.0, 0.0).unwrap_err();
-        assert!(matches!(e, AdhesionError::InvalidParameter { name: "k_bt", .. }), "{e}");
+        assert!(
+            matches!(e, AdhesionError::InvalidParameter { name: "k_bt", .. }),
+            "{e}"
+        );
         let e = Bell::new(f64::NAN, 1.0, 0.0, 1.0).unwrap_err();
-        assert!(matches!(e, AdhesionError::InvalidParameter { name: "k_f0", .. }), "{e}");
+        assert!(
+            matches!(e, AdhesionError::InvalidParameter { name: "k_f0", .. }),
+            "{e}"
+        );
         let e = Bell::new(1.0, 1.0, f64::INFINITY, 1.0).unwrap_err();
-        assert!(matches!(e, AdhesionError::InvalidParameter { name: "gamma", .. }), "{e}");
+        assert!(
+            matches!(e, AdhesionError::InvalidParameter { name: "gamma", .. }),
+            "{e}"
+        );
         let e = ConstantRates::new(1.0, f64::NEG_INFINITY).unwrap_err();
-        assert!(matches!(e, AdhesionError::InvalidParameter { name: "k_off", .. }), "{e}");
+        assert!(
+            matches!(e, AdhesionError::InvalidParameter { name: "k_off", .. }),
+            "{e}"
+        );
     }
 }

@@ -47,7 +47,9 @@ pub struct CounterRng {
 impl CounterRng {
     /// Generator keyed by `ChaCha8Rng::seed_from_u64(seed)`.
     pub fn new(seed: u64) -> Self {
-        Self { rng: ChaCha8Rng::seed_from_u64(seed) }
+        Self {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
     }
 
     /// The 64-bit word for `(stream, step)`: the `step`-th `next_u64()` of stream `stream`.
@@ -70,19 +72,31 @@ mod tests {
     use super::*;
 
     /// Golden values from /work/shared/deps.md: ChaCha8, seed 42, stream 7, first three u64 outputs.
-    const GOLDEN: [u64; 3] = [2370525664269707216, 6019739031913071421, 11352947354031309824];
+    const GOLDEN: [u64; 3] = [
+        2370525664269707216,
+        6019739031913071421,
+        11352947354031309824,
+    ];
 
     #[test]
     fn chacha8_seed42_stream7_matches_pinned_golden_values() {
         let mut seq = ChaCha8Rng::seed_from_u64(42);
         seq.set_stream(7);
         for (i, g) in GOLDEN.iter().enumerate() {
-            assert_eq!(seq.next_u64(), *g, "sequential ChaCha8 output {i} differs from deps.md golden value");
+            assert_eq!(
+                seq.next_u64(),
+                *g,
+                "sequential ChaCha8 output {i} differs from deps.md golden value"
+            );
         }
         let mut c = CounterRng::new(42);
         // Seeked in reverse order: the counter scheme must give the same words.
         for (i, g) in GOLDEN.iter().enumerate().rev() {
-            assert_eq!(c.word(7, i as u64), *g, "seeked word (stream 7, step {i}) differs from golden value");
+            assert_eq!(
+                c.word(7, i as u64),
+                *g,
+                "seeked word (stream 7, step {i}) differs from golden value"
+            );
         }
     }
 

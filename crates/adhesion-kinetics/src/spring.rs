@@ -12,7 +12,7 @@ use crate::error::{AdhesionError, non_negative, positive};
 ///   bond length is a non-negative distance, so a site that has crossed the wall plane cannot bind; a bond
 ///   that exists keeps acting, and pushes such a site back out].
 ///
-/// Units: any consistent set (length L, energy E): `σ` [E/L² = force/length], `λ`, `y_cr` [L]. In the study
+/// Units: any consistent set (length L, energy E): `σ` [E/L² = force/length], `λ`, `y_cr` \[L\]. In the study
 /// (physics.md §1.1–1.2) σ = 1 in units of ρν²/H (= 1.92×10⁻⁴ N/m; in lattice units σ_lu = σ̃ ν_lu²/N_H),
 /// y_cr = 25 nm and λ = y_cr,eq = y_cr/2 = 12.5 nm. The study's σ = ∞ case is not a stiffness: use
 /// [`crate::KineticsMode::Permanent`] (and a kinematically fixed body), not a huge σ.
@@ -21,9 +21,9 @@ use crate::error::{AdhesionError, non_negative, positive};
 pub struct BondSpring {
     /// Spring constant σ [force/length], finite and ≥ 0. Enters both the force and the Dembo/Bell rates.
     pub sigma: f64,
-    /// Rest length λ = y_cr,eq [length], finite and ≥ 0.
+    /// Rest length λ = y_cr,eq \[length\], finite and ≥ 0.
     pub rest_length: f64,
-    /// Capture distance y_cr [length], finite and > 0: free ligands bind only when `0 ≤ y < y_cr`.
+    /// Capture distance y_cr \[length\], finite and > 0: free ligands bind only when `0 ≤ y < y_cr`.
     pub capture_distance: f64,
 }
 
@@ -33,7 +33,11 @@ impl BondSpring {
     /// # Errors
     /// [`AdhesionError::InvalidParameter`] if σ or λ is negative or not finite, or y_cr is not finite and > 0.
     pub fn new(sigma: f64, rest_length: f64, capture_distance: f64) -> Result<Self, AdhesionError> {
-        let s = Self { sigma, rest_length, capture_distance };
+        let s = Self {
+            sigma,
+            rest_length,
+            capture_distance,
+        };
         s.validate()?;
         Ok(s)
     }
@@ -57,13 +61,13 @@ impl BondSpring {
         Ok(())
     }
 
-    /// Stretch `y − λ` of a bond of length `y` [length].
+    /// Stretch `y − λ` of a bond of length `y` \[length\].
     #[inline]
     pub fn stretch(&self, y: f64) -> f64 {
         y - self.rest_length
     }
 
-    /// Signed tension `σ (y − λ)` [force]: positive when stretched. The force on the body is this times `−n`.
+    /// Signed tension `σ (y − λ)` \[force\]: positive when stretched. The force on the body is this times `−n`.
     #[inline]
     pub fn tension(&self, y: f64) -> f64 {
         self.sigma * (y - self.rest_length)
@@ -86,7 +90,11 @@ mod tests {
         assert_eq!(s.rest_length, 12.5, "λ = y_cr/2 (physics.md §1.1)");
         assert_eq!(s.tension(12.5), 0.0);
         assert_eq!(s.tension(20.0), 15.0, "σ(y − λ) = 2·7.5");
-        assert_eq!(s.tension(10.0), -5.0, "compressed bond has negative tension");
+        assert_eq!(
+            s.tension(10.0),
+            -5.0,
+            "compressed bond has negative tension"
+        );
         assert!(s.in_capture_range(0.0) && s.in_capture_range(24.999));
         assert!(!s.in_capture_range(25.0) && !s.in_capture_range(-1e-12));
     }
@@ -94,10 +102,31 @@ mod tests {
     #[test]
     fn invalid_springs_are_rejected_with_the_parameter_named() {
         let e = BondSpring::new(f64::INFINITY, 1.0, 2.0).unwrap_err();
-        assert!(matches!(e, AdhesionError::InvalidParameter { name: "sigma", .. }), "{e}");
+        assert!(
+            matches!(e, AdhesionError::InvalidParameter { name: "sigma", .. }),
+            "{e}"
+        );
         let e = BondSpring::new(1.0, -1.0, 2.0).unwrap_err();
-        assert!(matches!(e, AdhesionError::InvalidParameter { name: "rest_length", .. }), "{e}");
+        assert!(
+            matches!(
+                e,
+                AdhesionError::InvalidParameter {
+                    name: "rest_length",
+                    ..
+                }
+            ),
+            "{e}"
+        );
         let e = BondSpring::new(1.0, 1.0, 0.0).unwrap_err();
-        assert!(matches!(e, AdhesionError::InvalidParameter { name: "capture_distance", .. }), "{e}");
+        assert!(
+            matches!(
+                e,
+                AdhesionError::InvalidParameter {
+                    name: "capture_distance",
+                    ..
+                }
+            ),
+            "{e}"
+        );
     }
 }

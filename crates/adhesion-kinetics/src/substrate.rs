@@ -39,7 +39,11 @@ impl Wall {
                 limit: "finite and > 0",
             });
         }
-        Ok(Self { origin, normal: normal / len, extent: None })
+        Ok(Self {
+            origin,
+            normal: normal / len,
+            extent: None,
+        })
     }
 
     /// Horizontal bottom wall at height `y` with normal `+y` (the channel's wall `j = 0` for `y = 0`).
@@ -96,7 +100,7 @@ impl Wall {
         self.extent
     }
 
-    /// Gap `y = (x − origin) · n` of point `x` [length]; negative behind the wall.
+    /// Gap `y = (x − origin) · n` of point `x` \[length\]; negative behind the wall.
     #[inline]
     pub fn gap(&self, x: &Pt2) -> f64 {
         (x - self.origin).dot(&self.normal)
@@ -147,7 +151,11 @@ impl Substrate {
         let bottom = Wall::bottom(y_bottom)?;
         let top = Wall::top(y_top)?;
         if y_top <= y_bottom {
-            return Err(AdhesionError::InvalidParameter { name: "y_top", value: y_top, limit: "> y_bottom" });
+            return Err(AdhesionError::InvalidParameter {
+                name: "y_top",
+                value: y_top,
+                limit: "> y_bottom",
+            });
         }
         Ok(Self::new(vec![bottom, top]))
     }
@@ -172,8 +180,14 @@ mod tests {
         // Wall through (1, 2) with normal (1, 1)/√2: point (2, 3) is √2 away.
         let w = Wall::new(Pt2::new(1.0, 2.0), Vec2::new(3.0, 3.0)).unwrap();
         assert!((w.gap(&Pt2::new(2.0, 3.0)) - 2f64.sqrt()).abs() < 1e-15);
-        assert!((w.gap(&Pt2::new(0.0, 1.0)) + 2f64.sqrt()).abs() < 1e-15, "behind the wall is negative");
-        assert!(w.gap(&Pt2::new(2.0, 1.0)).abs() < 1e-15, "points on the line have zero gap");
+        assert!(
+            (w.gap(&Pt2::new(0.0, 1.0)) + 2f64.sqrt()).abs() < 1e-15,
+            "behind the wall is negative"
+        );
+        assert!(
+            w.gap(&Pt2::new(2.0, 1.0)).abs() < 1e-15,
+            "points on the line have zero gap"
+        );
         assert!((w.normal().norm() - 1.0).abs() < 1e-15);
     }
 

@@ -8,7 +8,14 @@ use adhesion_kinetics::{
 use common::{flat_chain, vertex_ligands};
 
 /// Dembo rates written out from physics.md §7.1 (independently of the crate's implementation).
-fn dembo_reference(k_f0: f64, k_r0: f64, sigma: f64, sigma_ts: f64, k_bt: f64, dy: f64) -> (f64, f64) {
+fn dembo_reference(
+    k_f0: f64,
+    k_r0: f64,
+    sigma: f64,
+    sigma_ts: f64,
+    k_bt: f64,
+    dy: f64,
+) -> (f64, f64) {
     let k_f = k_f0 * f64::exp(-sigma_ts * dy * dy / (2.0 * k_bt));
     let k_r = k_r0 * f64::exp((sigma - sigma_ts) * dy * dy / (2.0 * k_bt));
     (k_f, k_r)
@@ -29,14 +36,23 @@ fn dembo_rates_satisfy_detailed_balance_for_any_transition_state_stiffness() {
                  rel {rel} > 1e-12 (detailed balance, physics.md §7.1)"
             );
             let (kf, kr) = dembo_reference(k_f0, k_r0, sigma, sigma_ts, k_bt, dy);
-            assert!((law.k_on(dy, sigma) / kf - 1.0).abs() < 1e-14, "k_f differs from physics.md §7.1");
-            assert!((law.k_off(dy, sigma) / kr - 1.0).abs() < 1e-14, "k_r differs from physics.md §7.1");
+            assert!(
+                (law.k_on(dy, sigma) / kf - 1.0).abs() < 1e-14,
+                "k_f differs from physics.md §7.1"
+            );
+            assert!(
+                (law.k_off(dy, sigma) / kr - 1.0).abs() < 1e-14,
+                "k_r differs from physics.md §7.1"
+            );
         }
     }
     // The seed's zero-load affinity: k_f/(k_f + k_r) = 8500/8501 (physics.md §7.3).
     let law = Dembo::new(8.5e3, 1.0, 0.0, 1.0).unwrap();
     let pi = law.k_on(0.0, 1.0) / (law.k_on(0.0, 1.0) + law.k_off(0.0, 1.0));
-    assert!((pi - 0.999_882).abs() < 5e-7, "zero-load bound fraction {pi} vs 0.999882 (physics.md §7.3)");
+    assert!(
+        (pi - 0.999_882).abs() < 5e-7,
+        "zero-load bound fraction {pi} vs 0.999882 (physics.md §7.3)"
+    );
 }
 
 /// N independent two-state sites at a fixed stretch, all free at n = 0. The bound probability after n steps is
@@ -56,10 +72,16 @@ fn two_state_chain_relaxes_as_geometric_and_reaches_pf_over_pf_plus_pr() {
     let r = 1.0 - p_f - p_r;
 
     let law = Dembo::new(k_f0, k_r0, sigma_ts, k_bt).unwrap();
-    let mut pop = BondPopulation::new(KineticsMode::Kinetic(law), spring, vertex_ligands(n_sites), n_sites, 11)
-        .unwrap()
-        .with_options(KineticsOptions { max_k_dt: 0.1 })
-        .unwrap();
+    let mut pop = BondPopulation::new(
+        KineticsMode::Kinetic(law),
+        spring,
+        vertex_ligands(n_sites),
+        n_sites,
+        11,
+    )
+    .unwrap()
+    .with_options(KineticsOptions { max_k_dt: 0.1 })
+    .unwrap();
     let v = flat_chain(n_sites, gap);
     let wall = Substrate::bottom(0.0).unwrap();
 

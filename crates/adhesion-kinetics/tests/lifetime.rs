@@ -10,8 +10,21 @@ use common::{flat_chain, mean_se, vertex_ligands};
 
 /// Binds `n` ligands at gap `gap` (no rebinding: the law's k_on is 0), runs until every bond has ruptured
 /// and returns the rupture counts (number of updates each bond lived).
-fn lifetimes_in_updates<R: RateLaw>(law: R, spring: BondSpring, n: usize, gap: f64, seed: u64) -> Vec<u64> {
-    let mut pop = BondPopulation::new(KineticsMode::Kinetic(law), spring, vertex_ligands(n), n, seed).unwrap();
+fn lifetimes_in_updates<R: RateLaw>(
+    law: R,
+    spring: BondSpring,
+    n: usize,
+    gap: f64,
+    seed: u64,
+) -> Vec<u64> {
+    let mut pop = BondPopulation::new(
+        KineticsMode::Kinetic(law),
+        spring,
+        vertex_ligands(n),
+        n,
+        seed,
+    )
+    .unwrap();
     let v = flat_chain(n, gap);
     let wall = Substrate::bottom(0.0).unwrap();
     // Sites must be in the capture window for the initial bonds.
@@ -24,7 +37,10 @@ fn lifetimes_in_updates<R: RateLaw>(law: R, spring: BondSpring, n: usize, gap: f
         for e in pop.last_events() {
             match e.kind {
                 EventKind::Ruptured { updates, lifetime } => {
-                    assert_eq!(lifetime, updates as f64, "lifetime [time] = updates × Δt with Δt = 1");
+                    assert_eq!(
+                        lifetime, updates as f64,
+                        "lifetime [time] = updates × Δt with Δt = 1"
+                    );
                     out.push(updates);
                 }
                 EventKind::Formed => panic!("no rebinding expected (k_on = 0)"),
@@ -96,10 +112,16 @@ fn single_bond_under_constant_force_has_exponential_lifetime_with_mean_dt_over_p
     let crit = 1.949 / (n as f64).sqrt();
     let d = ks_distance(&life, k_r);
     eprintln!("single bond KS: D = {d:.5}, 0.1% critical value {crit:.5}");
-    assert!(d < crit, "KS distance {d} ≥ {crit} (α = 0.001): lifetimes are not exp(−k_r t)");
+    assert!(
+        d < crit,
+        "KS distance {d} ≥ {crit} (α = 0.001): lifetimes are not exp(−k_r t)"
+    );
     // Power check: the same sample is rejected against a rate 5 % off.
     let d_wrong = ks_distance(&life, 1.05 * k_r);
-    assert!(d_wrong > crit, "KS test cannot tell a 5 % rate error: D = {d_wrong} ≤ {crit}");
+    assert!(
+        d_wrong > crit,
+        "KS test cannot tell a 5 % rate error: D = {d_wrong} ≤ {crit}"
+    );
 }
 
 /// Exact mean emptying time of the discrete-time cluster: from i bonds each breaks independently with
@@ -110,11 +132,11 @@ fn discrete_cluster_mean(n: usize, p: &[f64], dt: f64) -> f64 {
         let q = 1.0 - p[i];
         let mut s = dt;
         let mut binom = 1.0; // C(i, j)
-        for j in 0..i {
+        for (j, e_j) in e.iter().enumerate().take(i) {
             if j > 0 {
                 binom = binom * (i - j + 1) as f64 / j as f64;
             }
-            s += binom * q.powi(j as i32) * p[i].powi((i - j) as i32) * e[j];
+            s += binom * q.powi(j as i32) * p[i].powi((i - j) as i32) * e_j;
         }
         e[i] = s / (1.0 - q.powi(i as i32));
     }
@@ -131,7 +153,14 @@ fn bell_cluster_sharing_a_constant_load_lives_sum_of_one_over_i_k_r() {
     let k_r = |f: f64| k_r0 * f64::exp(gamma * f / k_bt); // Bell 1978, physics.md §7.1
     let dt = 1.0;
     let total = n_bonds * n_clusters;
-    let mut pop = BondPopulation::new(KineticsMode::Kinetic(law), spring, vertex_ligands(total), total, 77).unwrap();
+    let mut pop = BondPopulation::new(
+        KineticsMode::Kinetic(law),
+        spring,
+        vertex_ligands(total),
+        total,
+        77,
+    )
+    .unwrap();
     let wall = Substrate::bottom(0.0).unwrap();
     let mut v = flat_chain(total, spring.rest_length);
     assert_eq!(pop.bind_in_range(&v, &wall).unwrap(), total);
@@ -142,7 +171,11 @@ fn bell_cluster_sharing_a_constant_load_lives_sum_of_one_over_i_k_r() {
     while pop.n_bound() > 0 {
         // Each surviving bond of a cluster with i bonds carries F/i: stretch F/(iσ).
         for (c, &i) in alive.iter().enumerate() {
-            let y = if i > 0 { spring.rest_length + force / (i as f64 * spring.sigma) } else { 100.0 };
+            let y = if i > 0 {
+                spring.rest_length + force / (i as f64 * spring.sigma)
+            } else {
+                100.0
+            };
             for p in &mut v[c * n_bonds..(c + 1) * n_bonds] {
                 p.y = y;
             }
@@ -159,9 +192,18 @@ fn bell_cluster_sharing_a_constant_load_lives_sum_of_one_over_i_k_r() {
     }
     let x: Vec<f64> = death.iter().map(|&d| d as f64 * dt).collect();
     let (mean, se) = mean_se(&x);
-    let continuous: f64 = (1..=n_bonds).map(|i| 1.0 / (i as f64 * k_r(force / i as f64))).sum();
-    let p: Vec<f64> =
-        (0..=n_bonds).map(|i| if i == 0 { 0.0 } else { 1.0 - f64::exp(-k_r(force / i as f64) * dt) }).collect();
+    let continuous: f64 = (1..=n_bonds)
+        .map(|i| 1.0 / (i as f64 * k_r(force / i as f64)))
+        .sum();
+    let p: Vec<f64> = (0..=n_bonds)
+        .map(|i| {
+            if i == 0 {
+                0.0
+            } else {
+                1.0 - f64::exp(-k_r(force / i as f64) * dt)
+            }
+        })
+        .collect();
     let discrete = discrete_cluster_mean(n_bonds, &p, dt);
     let max_kdt = k_r(force) * dt;
     eprintln!(
@@ -189,16 +231,24 @@ fn dembo_lifetime_falls_with_force_for_slip_grows_for_catch_and_is_flat_for_idea
     let spring = BondSpring::with_half_rest_length(sigma, 25.0).unwrap();
     let stretches = [0.0, 4.0, 8.0];
     let n = 10_000;
-    for (name, sigma_ts, sign) in [("slip", 0.01, -1.0), ("ideal", 0.02, 0.0), ("catch", 0.03, 1.0)] {
+    for (name, sigma_ts, sign) in [
+        ("slip", 0.01, -1.0),
+        ("ideal", 0.02, 0.0),
+        ("catch", 0.03, 1.0),
+    ] {
         let law = Dembo::new(0.0, k_r0, sigma_ts, k_bt).unwrap();
         let mut stats = Vec::new();
         for (s, &dy) in stretches.iter().enumerate() {
-            let life = lifetimes_in_updates(law, spring, n, spring.rest_length + dy, 100 + s as u64);
+            let life =
+                lifetimes_in_updates(law, spring, n, spring.rest_length + dy, 100 + s as u64);
             let x: Vec<f64> = life.iter().map(|&l| l as f64).collect();
             let (mean, se) = mean_se(&x);
             let k_r = k_r0 * f64::exp((sigma - sigma_ts) * dy * dy / (2.0 * k_bt));
             let expected = 1.0 / (1.0 - f64::exp(-k_r));
-            eprintln!("{name}: force {:.3}: mean lifetime {mean:.3} ± {se:.3} (Δt/P_r = {expected:.3})", sigma * dy);
+            eprintln!(
+                "{name}: force {:.3}: mean lifetime {mean:.3} ± {se:.3} (Δt/P_r = {expected:.3})",
+                sigma * dy
+            );
             assert!(
                 (mean - expected).abs() < 4.0 * se,
                 "{name} bond at F = {}: lifetime {mean} vs Δt/P_r = {expected}: |dev| > 4σ = {}",
@@ -210,7 +260,11 @@ fn dembo_lifetime_falls_with_force_for_slip_grows_for_catch_and_is_flat_for_idea
         for w in stats.windows(2) {
             let (d, sd) = (w[1].0 - w[0].0, (w[0].1.powi(2) + w[1].1.powi(2)).sqrt());
             if sign == 0.0 {
-                assert!(d.abs() < 4.0 * sd, "ideal bond lifetime changed with force by {d} > 4σ = {}", 4.0 * sd);
+                assert!(
+                    d.abs() < 4.0 * sd,
+                    "ideal bond lifetime changed with force by {d} > 4σ = {}",
+                    4.0 * sd
+                );
             } else {
                 assert!(
                     sign * d > 4.0 * sd,

@@ -11,7 +11,9 @@ pub fn flat_chain(n: usize, y: f64) -> Vec<Pt2> {
 
 /// One ligand per vertex, id = index, at fraction 0 (site = vertex).
 pub fn vertex_ligands(n: usize) -> Vec<Ligand> {
-    (0..n).map(|i| Ligand::new(i as u64, i, 0.0).unwrap()).collect()
+    (0..n)
+        .map(|i| Ligand::new(i as u64, i, 0.0).unwrap())
+        .collect()
 }
 
 /// Mean and standard error of the mean of a sample.
