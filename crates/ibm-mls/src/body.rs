@@ -1,0 +1,290 @@
+//! Bodies as seen by the immersed boundary: the [`LagrangianBody`] trait, and element geometry of closed chains.
+//!
+//! Discretisation (physics.md §5.1): a body is a closed chain of vertices in counter-clockwise order; element l joins
+//! vertex l to vertex l + 1 (mod n); its marker sits at the element centroid; the outward normal of edge a → b is
+//! (t_y, −t_x) with t = (b − a)/|b − a|; marker forces are split ½/½ to the element's two vertices.
+
+use crate::{IbmError, Pt2, Vec2};
+
+/// What a body prescribes at its markers.
+///
+/// Forcing kinds are a closed enum (the coupling algorithm depends on it), bodies an open trait.
+#[derive(Debug, Clone, Copy)]
+pub enum MarkerForcing<'a> {
+    /// Explicit IBM: the body gives its marker force densities F_l [lu force per unit volume, i.e. force per unit
+    /// length of boundary per Δx of shell thickness] acting **on the fluid** (e.g. membrane elastic forces, already
+    /// signed as the force the membrane exerts on the fluid). They are spread as they are.
+    Force(&'a [Vec2]),
+    /// Direct forcing: the body gives the desired marker velocities U^d_l [lu] (rigid or fixed bodies); the IBM
+    /// computes the force that imposes them.
+    Velocity(&'a [Vec2]),
+}
+
+/// A body that carries IB markers. The consumer-owned interface trait of the coupling (style.md §3).
+///
+/// Implementors are usually one-step borrowing adapters around a membrane or rigid body.
+pub trait LagrangianBody {
+    /// Marker positions X_l [lu] (element centroids). May lie outside `[0, n)` on a periodic axis (wrapped).
+    fn marker_positions(&self) -> &[Pt2];
+    /// Element length ds_l [lu] per marker, aligned with [`LagrangianBody::marker_positions`].
+    fn marker_weights(&self) -> &[f64];
+    /// The marker forcing: prescribed forces or prescribed velocities.
+    fn forcing(&self) -> MarkerForcing<'_>;
+    /// Receives the fluid velocity interpolated at the markers [lu] *after* this step's forcing: the velocity the
+    /// fluid will report there (see [`crate::Ibm::couple`]).
+    fn receive_velocities(&mut self, u: &[Vec2]);
+    /// Receives, for velocity-prescribing bodies, the direct-forcing reaction per marker [lu force per unit depth]:
+    /// the force **on the body**, −c_l F_l Δx (minus the force on the fluid). Default: ignored.
+    fn receive_forces(&mut self, f: &[Vec2]) {
+        let _ = f;
+    }
+}
+
+/// Geometry of one linear element of a closed chain.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Element {
+    /// Centroid (midpoint) [lu]: the marker position.
+    pub centroid: Pt2,
+    /// Outward unit normal (t_y, −t_x) for a counter-clockwise chain [dimensionless].
+    pub normal: Vec2,
+    /// Length l [lu]: the marker weight ds.
+    pub length: f64,
+}
+
+/// Computes the elements of a closed counter-clockwise vertex chain into `out` (length = number of vertices).
+///
+/// Element l joins vertex l and vertex (l + 1) mod n. Errors: fewer than 3 vertices, a non-finite vertex, or a
+/// zero-length element ([`IbmError::DegenerateChain`]); `out` of the wrong length ([`IbmError::LengthMismatch`]).
+pub fn chain_elements_into(vertices: &[Pt2], out: &mut [Element]) -> Result<(), IbmError> {
+    let n = vertices.len();
+    if n < 3 {
+        return Err(IbmError::DegenerateChain {
+            element: 0,
+            reason: "fewer than 3 vertices",
+        });
+    }
+    if out.len() != n {
+        return Err(IbmError::LengthMismatch {
+            what: "chain elements",
+            got: out.len(),
+            expected: n,
+        });
+    }
+    for l in 0..n {
+        let a = vertices[l];
+        let b = vertices[(l + 1) % n];
+        let d = b - a;
+        let len = d.norm();
+        if !len.is_finite() {
+            return Err(IbmError::DegenerateChain {
+                element: l,
+                reason: "non-finite vertex",
+            });
+        }
+        if len <= 0.0 {
+            return Err(IbmError::DegenerateChain {
+                element: l,
+                reason: "zero-length element",
+            });
+        }
+        let t = d / len;
+        out[l] = Element {
+            centroid: nalgebra::center(&a, &b),
+            normal: Vec2::new(t.y, -t.x),
+            length: len,
+        };
+    }
+    Ok(())
+}
+
+/// Allocating form of [`chain_elements_into`].
+pub fn chain_elements(vertices: &[Pt2]) -> Result<Vec<Element>, IbmError> {
+    let zero = Element {
+        centroid: Pt2::origin(),
+        normal: Vec2::zeros(),
+        length: 0.0,
+    };
+    let mut out = vec![zero; vertices.len()];
+    chain_elements_into(vertices, &mut out)?;
+    Ok(out)
+}
+
+/// Signed area of a closed chain by the shoelace formula [lu²]; positive for counter-clockwise order.
+pub fn chain_signed_area(vertices: &[Pt2]) -> f64 {
+    let n = vertices.len();
+    (0..n)
+        .map(|l| {
+            let (a, b) = (vertices[l], vertices[(l + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum::<f64>()
+        * 0.5
+}
+
+/// Adds the element forces to the vertices, ½/½ to the two ends of each element (physics.md §5.1).
+/// `vertex_forces` has one entry per vertex, `element_forces` one per element (same count). Adds, never overwrites.
+pub fn split_to_vertices(
+    element_forces: &[Vec2],
+    vertex_forces: &mut [Vec2],
+) -> Result<(), IbmError> {
+    let n = element_forces.len();
+    if vertex_forces.len() != n {
+        return Err(IbmError::LengthMismatch {
+            what: "vertex_forces",
+            got: vertex_forces.len(),
+            expected: n,
+        });
+    }
+    for (l, f) in element_forces.iter().enumerate() {
+        vertex_forces[l] += 0.5 * f;
+        vertex_forces[(l + 1) % n] += 0.5 * f;
+    }
+    Ok(())
+}
+
+/// A circle of `n` vertices, counter-clockwise, centre `c`, radius `r` [lu]; vertex k at angle 2πk/n + `phase`.
+/// A convenience for tests, examples and fixed cylinders.
+pub fn circle_vertices(c: Pt2, r: f64, n: usize, phase: f64) -> Vec<Pt2> {
+    (0..n)
+        .map(|k| {
+            let t = phase + std::f64::consts::TAU * k as f64 / n as f64;
+            Pt2::new(c.x + r * t.cos(), c.y + r * t.sin())
+        })
+        .collect()
+}
+
+/// Total force Σ F_l [lu] and torque Σ (X_l − c) × F_l [lu] (z-component) of point forces about `centre`.
+pub fn total_force_and_torque(points: &[Pt2], forces: &[Vec2], centre: Pt2) -> (Vec2, f64) {
+    points
+        .iter()
+        .zip(forces)
+        .fold((Vec2::zeros(), 0.0), |(f, t), (x, fl)| {
+            let r = x - centre;
+            (f + fl, t + r.x * fl.y - r.y * fl.x)
+        })
+}
+
+/// A fixed or rigidly moving set of markers with prescribed velocities: the simplest [`LagrangianBody`].
+///
+/// Holds the element geometry, the desired velocities, and receives the interpolated velocities and the
+/// direct-forcing reaction (force on the body per marker).
+#[derive(Debug, Clone)]
+pub struct MarkerSet {
+    /// Marker positions [lu].
+    pub positions: Vec<Pt2>,
+    /// Element lengths ds [lu].
+    pub ds: Vec<f64>,
+    /// Desired marker velocities U^d [lu] (Velocity forcing) or marker force densities (Force forcing).
+    pub prescribed: Vec<Vec2>,
+    /// Whether `prescribed` holds velocities (direct forcing) or forces (explicit IBM).
+    pub prescribes_velocity: bool,
+    /// Last velocities received [lu].
+    pub velocities: Vec<Vec2>,
+    /// Last reaction forces received (force on the body) [lu].
+    pub reactions: Vec<Vec2>,
+}
+
+impl MarkerSet {
+    /// A fixed (U^d = 0) body whose markers are the element centroids of a closed CCW chain.
+    pub fn fixed_from_chain(vertices: &[Pt2]) -> Result<Self, IbmError> {
+        let el = chain_elements(vertices)?;
+        let n = el.len();
+        Ok(Self {
+            positions: el.iter().map(|e| e.centroid).collect(),
+            ds: el.iter().map(|e| e.length).collect(),
+            prescribed: vec![Vec2::zeros(); n],
+            prescribes_velocity: true,
+            velocities: vec![Vec2::zeros(); n],
+            reactions: vec![Vec2::zeros(); n],
+        })
+    }
+}
+
+impl LagrangianBody for MarkerSet {
+    fn marker_positions(&self) -> &[Pt2] {
+        &self.positions
+    }
+    fn marker_weights(&self) -> &[f64] {
+        &self.ds
+    }
+    fn forcing(&self) -> MarkerForcing<'_> {
+        if self.prescribes_velocity {
+            MarkerForcing::Velocity(&self.prescribed)
+        } else {
+            MarkerForcing::Force(&self.prescribed)
+        }
+    }
+    fn receive_velocities(&mut self, u: &[Vec2]) {
+        self.velocities.clear();
+        self.velocities.extend_from_slice(u);
+    }
+    fn receive_forces(&mut self, f: &[Vec2]) {
+        self.reactions.clear();
+        self.reactions.extend_from_slice(f);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn circle_normals_point_outwards_and_lengths_sum_to_perimeter() {
+        let c = Pt2::new(5.0, 4.0);
+        let v = circle_vertices(c, 2.0, 64, 0.1);
+        assert!(chain_signed_area(&v) > 0.0, "circle_vertices must be CCW");
+        let el = chain_elements(&v).unwrap();
+        let per: f64 = el.iter().map(|e| e.length).sum();
+        let exact = 2.0 * 64.0 * 2.0 * (std::f64::consts::PI / 64.0).sin();
+        assert!(
+            (per - exact).abs() < 1e-12,
+            "perimeter {per} vs polygon {exact}"
+        );
+        let mut closure = Vec2::zeros();
+        for e in &el {
+            let radial = (e.centroid - c).normalize();
+            assert!(
+                (e.normal - radial).norm() < 1e-12,
+                "normal {:?} not radial {:?}",
+                e.normal,
+                radial
+            );
+            closure += e.normal * e.length;
+        }
+        assert!(
+            closure.norm() < 1e-12,
+            "Σ n l = {closure:?} != 0 on a closed chain (physics.md §5.6)"
+        );
+    }
+
+    #[test]
+    fn split_conserves_force() {
+        let f = vec![
+            Vec2::new(1.0, 2.0),
+            Vec2::new(-3.0, 0.5),
+            Vec2::new(0.25, 0.0),
+        ];
+        let mut v = vec![Vec2::zeros(); 3];
+        split_to_vertices(&f, &mut v).unwrap();
+        let s: Vec2 = v.iter().sum();
+        assert!((s - Vec2::new(-1.75, 2.5)).norm() < 1e-15);
+        assert!(
+            (v[1] - Vec2::new(-1.0, 1.25)).norm() < 1e-15,
+            "vertex 1 gets ½F_0 + ½F_1"
+        );
+    }
+
+    #[test]
+    fn degenerate_chains_are_errors() {
+        let p = Pt2::new(1.0, 1.0);
+        assert!(matches!(
+            chain_elements(&[p, p]),
+            Err(IbmError::DegenerateChain { .. })
+        ));
+        assert!(matches!(
+            chain_elements(&[p, p, Pt2::new(2.0, 1.0)]),
+            Err(IbmError::DegenerateChain { element: 0, .. })
+        ));
+    }
+}
