@@ -256,7 +256,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             b.apply(&mut self.pdfs, &self.force, &self.lattice);
         }
         self.step += 1;
-        if self.check_interval > 0 && self.step % self.check_interval == 0 {
+        if self.check_interval > 0 && self.step.is_multiple_of(self.check_interval) {
             self.check()?;
         }
         Ok(())

@@ -1,0 +1,74 @@
+//! MLUPS of the fused D2Q9 step (BGK/TRT × with/without Guo force, 1 and 2 threads) beside a
+//! memory-roofline probe measured in the same run.
+//!
+//! Run: `cargo bench -p lbm-core --features parallel --bench step`. Domains: 600 × 60 (the
+//! study's channel at N_H = 60, cache-resident), 2000 × 1000 and 4000 × 2000 (memory-bound).
+//! The roofline is an in-place scale of nine f64 arrays over a 4000 × 2000 lattice (the memory
+//! pattern of the AA step: 144 B per node, no write-allocate), reported in Mcell/s.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use lbm_core::{Bgk, Collision, Forcing, Guo, Lattice, NoForce, Solver, Threads, Trt, Vec2};
+use std::hint::black_box;
+
+const SIZES: [(usize, usize); 3] = [(600, 60), (2000, 1000), (4000, 2000)];
+
+fn pool(n: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("thread pool")
+}
+
+fn solver<C: Collision, F: Forcing>(c: C, f: F, nx: usize, ny: usize) -> Solver<C, F> {
+    let mut s = Solver::new(Lattice::periodic(nx, ny), c, f).expect("solver");
+    s.set_check_interval(0);
+    if F::ENABLED {
+        s.body_force_mut().fill(Vec2::new(1e-7, 0.0));
+    }
+    s
+}
+
+fn bench_kind<C: Collision, F: Forcing>(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>, name: &str, c: C, f: F) {
+    for (nx, ny) in SIZES {
+        for threads in [1usize, 2] {
+            let p = pool(threads);
+            let mut s = solver(c, f, nx, ny).with_threads(if threads == 1 { Threads::Serial } else { Threads::Rayon });
+            g.throughput(Throughput::Elements((nx * ny) as u64));
+            g.bench_with_input(BenchmarkId::new(format!("{name}/{threads}t"), format!("{nx}x{ny}")), &(), |b, _| {
+                p.install(|| b.iter(|| s.step().expect("step")))
+            });
+        }
+    }
+}
+
+fn roofline(c: &mut Criterion) {
+    let (nx, ny) = (4000usize, 2000usize);
+    let mut arrays: Vec<Vec<f64>> = (0..9).map(|_| vec![1.0; (nx + 2) * (ny + 2)]).collect();
+    let mut g = c.benchmark_group("roofline_update9");
+    g.throughput(Throughput::Elements((nx * ny) as u64));
+    for threads in [1usize, 2] {
+        let p = pool(threads);
+        g.bench_function(format!("{threads}t"), |b| {
+            p.install(|| {
+                b.iter(|| {
+                    use rayon::prelude::*;
+                    let scale = black_box(1.000_000_1);
+                    for a in arrays.iter_mut() {
+                        a.par_chunks_mut(1 << 15).for_each(|c| c.iter_mut().for_each(|v| *v *= scale));
+                    }
+                })
+            })
+        });
+    }
+    g.finish();
+}
+
+fn steps(c: &mut Criterion) {
+    let mut g = c.benchmark_group("d2q9_step");
+    g.sample_size(10);
+    bench_kind(&mut g, "bgk", Bgk::new(0.8).unwrap(), NoForce);
+    bench_kind(&mut g, "bgk_guo", Bgk::new(0.8).unwrap(), Guo);
+    bench_kind(&mut g, "trt", Trt::with_tau(0.8).unwrap(), NoForce);
+    bench_kind(&mut g, "trt_guo", Trt::with_tau(0.8).unwrap(), Guo);
+    g.finish();
+}
+
+criterion_group!(benches, roofline, steps);
+criterion_main!(benches);
