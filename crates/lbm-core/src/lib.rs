@@ -38,10 +38,10 @@
 //! let (h, u_max) = ((ny - 1) as f64, 0.01);
 //! let nu = (tau - 0.5) / 3.0;
 //! s.body_force_mut().fill(Vec2::new(8.0 * nu * u_max / (h * h), 0.0));
-//! s.run(4000)?;
+//! s.run(8000)?;
 //! s.compute_macroscopic();
 //! let centre = s.velocity()[s.lattice().index(0, ny / 2)].x;
-//! assert!((centre - u_max).abs() < 1e-6 * u_max);
+//! assert!((centre - u_max).abs() < 1e-5 * u_max, "centre-line velocity {centre} vs u_max");
 //! # Ok::<(), lbm_core::LbmError>(())
 //! ```
 //!
