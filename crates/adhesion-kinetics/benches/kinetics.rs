@@ -6,7 +6,7 @@
 //! Seeded, allocation-free in the measured loop.
 
 use adhesion_kinetics::{
-    BondPopulation, BondSpring, Dembo, KineticsMode, Ligand, Pt2, Substrate, Vec2,
+    BondPopulation, BondSpring, CounterRng, Dembo, KineticsMode, Ligand, Pt2, Substrate, Vec2,
 };
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -54,5 +54,17 @@ fn kinetics(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, kinetics);
+/// Cost of one counter-based draw (seek to (stream, step) + one u64), the floor of a kinetic ligand step.
+fn counter_draw(c: &mut Criterion) {
+    let mut rng = CounterRng::new(42);
+    let mut step = 0u64;
+    c.bench_function("counter_draw", |b| {
+        b.iter(|| {
+            step += 1;
+            black_box(rng.uniform(black_box(7), step))
+        })
+    });
+}
+
+criterion_group!(benches, kinetics, counter_draw);
 criterion_main!(benches);

@@ -88,3 +88,8 @@ pub use substrate::{Substrate, Wall};
 pub type Vec2 = nalgebra::Vector2<f64>;
 /// 2-D point of `f64` (nalgebra), shared with the other crates of the workspace.
 pub type Pt2 = nalgebra::Point2<f64>;
+
+/// Compiles and runs the README example as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
