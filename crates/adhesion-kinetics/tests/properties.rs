@@ -7,7 +7,10 @@ use adhesion_kinetics::{
 };
 use proptest::prelude::*;
 
-fn config() -> impl Strategy<Value = (Vec<(f64, f64)>, Vec<(usize, f64)>, Vec<f64>, f64, f64)> {
+/// Vertices (x, y), ligands (element, fraction), vertical displacements, σ, wall tilt.
+type Config = (Vec<(f64, f64)>, Vec<(usize, f64)>, Vec<f64>, f64, f64);
+
+fn config() -> impl Strategy<Value = Config> {
     (3usize..24).prop_flat_map(|n| {
         (
             proptest::collection::vec((-50.0..50.0f64, 0.0..24.0f64), n),
