@@ -358,35 +358,45 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     /// Fill the density and velocity fields from the current populations and body force:
     /// ρ = Σ f_i, u = (Σ f_i e_i + s F)/ρ with s = `F::VELOCITY_SHIFT` (½ for Guo).
     pub fn compute_macroscopic(&mut self) {
-        let lat = self.lattice;
-        let pdfs = &self.pdfs;
+        if self.pdfs.swapped {
+            self.compute_macroscopic_impl::<true>();
+        } else {
+            self.compute_macroscopic_impl::<false>();
+        }
+    }
+
+    fn compute_macroscopic_impl<const SWAPPED: bool>(&mut self) {
+        let nx = self.lattice.nx;
+        let w = self.pdfs.stride();
+        let data = &self.pdfs.data;
         let force = &self.force;
-        let shift = F::VELOCITY_SHIFT;
-        let fill_row = |j: usize, rho: &mut [f64], u: &mut [Vec2]| {
-            for i in 0..lat.nx {
-                let f = pdfs.node(i, j);
-                let r: f64 = f.iter().sum();
-                let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
-                let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
-                let fv = if F::ENABLED { force[j * lat.nx + i] } else { Vec2::zeros() };
-                rho[i] = r;
-                u[i] = Vec2::new((jx + shift * fv.x) / r, (jy + shift * fv.y) / r);
-            }
+        let row_slices = |j: usize| -> [&[f64]; Q] {
+            std::array::from_fn(|k| {
+                let (dy, dx) = if SWAPPED { ((1 + C[k][1]) as usize, (1 + C[k][0]) as usize) } else { (1, 1) };
+                let start = (j + dy) * w + dx;
+                &data[k][start..start + nx]
+            })
+        };
+        let fill = |j: usize, rr: &mut [f64], ur: &mut [Vec2]| {
+            let fr = if F::ENABLED { &force[j * nx..(j + 1) * nx] } else { &force[..0] };
+            kernel::moments_row::<F, SWAPPED>(row_slices(j), fr, rr, ur);
         };
         match self.threads {
             Threads::Serial => {
-                for (j, (rr, ur)) in self.rho.chunks_mut(lat.nx).zip(self.u.chunks_mut(lat.nx)).enumerate() {
-                    fill_row(j, rr, ur);
+                for (j, (rr, ur)) in self.rho.chunks_mut(nx).zip(self.u.chunks_mut(nx)).enumerate() {
+                    fill(j, rr, ur);
                 }
             }
             #[cfg(feature = "parallel")]
             Threads::Rayon => {
                 use rayon::prelude::*;
+                let min_rows = (16_384 / nx.max(1)).max(1);
                 self.rho
-                    .par_chunks_mut(lat.nx)
-                    .zip(self.u.par_chunks_mut(lat.nx))
+                    .par_chunks_mut(nx)
+                    .zip(self.u.par_chunks_mut(nx))
                     .enumerate()
-                    .for_each(|(j, (rr, ur))| fill_row(j, rr, ur));
+                    .with_min_len(min_rows)
+                    .for_each(|(j, (rr, ur))| fill(j, rr, ur));
             }
         }
     }

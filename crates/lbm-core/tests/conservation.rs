@@ -144,3 +144,26 @@ fn periodic_box_conserves_mass_and_momentum() {
     assert!((t1.0 - t0.0).abs() < 1e-11, "mass {} → {}", t0.0, t1.0);
     assert!((t1.1 - t0.1).abs() < 1e-12 && (t1.2 - t0.2).abs() < 1e-12, "momentum ({}, {}) → ({}, {})", t0.1, t0.2, t1.1, t1.2);
 }
+
+#[test]
+fn macroscopic_fields_match_node_moments_in_both_parities() {
+    let lat = Lattice::channel(9, 7, true);
+    let mut s = Solver::new(lat, Trt::with_tau(0.9).unwrap(), Guo).unwrap();
+    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South))).unwrap();
+    s.add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(0.02, 0.0)))).unwrap();
+    s.body_force_mut().fill(Vec2::new(1e-5, -2e-6));
+    for steps in [3, 4] {
+        s.run(steps).unwrap();
+        s.compute_macroscopic();
+        for j in 0..lat.ny {
+            for i in 0..lat.nx {
+                let (r, jx, jy) = moments(&s.populations(i, j));
+                let k = lat.index(i, j);
+                let f = s.body_force()[k];
+                assert_eq!(s.density()[k], r, "ρ at ({i}, {j})");
+                let u = s.velocity()[k];
+                assert!((u.x - (jx + 0.5 * f.x) / r).abs() < 1e-16 && (u.y - (jy + 0.5 * f.y) / r).abs() < 1e-16, "u at ({i}, {j})");
+            }
+        }
+    }
+}
