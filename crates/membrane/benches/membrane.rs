@@ -2,7 +2,10 @@
 //! the binned repulsion search for two bodies in contact.
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use membrane::repulsion::{RepulsionParams, RepulsionScratch, accumulate_repulsion};
-use membrane::{AreaPenalty, Bending, ForceModel, IntegratorParams, Membrane, Mesh, Pt2, Stretching, Vec2, shapes};
+use membrane::{
+    AreaPenalty, Bending, ForceModel, IntegratorParams, Membrane, Mesh, Pt2, Stretching, Vec2,
+    shapes,
+};
 use std::hint::black_box;
 
 fn cell(n: usize) -> Membrane {
@@ -18,7 +21,11 @@ fn cell(n: usize) -> Membrane {
         .with_model(AreaPenalty::default())
         .unwrap();
     // Deform slightly so no force short-cuts apply.
-    let x: Vec<Pt2> = m.positions().iter().map(|p| Pt2::new(p.x * 1.01, p.y * 0.99)).collect();
+    let x: Vec<Pt2> = m
+        .positions()
+        .iter()
+        .map(|p| Pt2::new(p.x * 1.01, p.y * 0.99))
+        .collect();
     m.set_positions(&x).unwrap();
     m
 }
@@ -70,7 +77,8 @@ fn repulsion(c: &mut Criterion) {
         g.throughput(Throughput::Elements(2 * n as u64));
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |bch, _| {
             bch.iter(|| {
-                let rep = accumulate_repulsion(&a, &mut fa, &b, &mut fb, &params, &mut scratch).unwrap();
+                let rep =
+                    accumulate_repulsion(&a, &mut fa, &b, &mut fb, &params, &mut scratch).unwrap();
                 black_box(rep);
             })
         });

@@ -3,10 +3,10 @@
 //! With the shoelace area A (physics.md §1.3 item 2) and rest area A₀, each element l (outward unit normal n_l,
 //! inward n_l⁻ = −n_l, length l_l) carries F_l = −k_a (1 − A/A₀) p_ref n_l⁻ l_l, split ½/½ to its two vertices.
 //! Since Σ_{l ∋ i} ½ n_l l_l = ∂A/∂x_i for a counter-clockwise chain, the vertex force is
-//! F_i = k_a p_ref (1 − A/A₀) ∂A/∂x_i = −∂E/∂x_i with E = ½ k_a p_ref A₀ (1 − A/A₀)² [derived]: an exact
+//! F_i = k_a p_ref (1 − A/A₀) ∂A/∂x_i = −∂E/∂x_i with E = ½ k_a p_ref A₀ (1 − A/A₀)² \[derived\]: an exact
 //! gradient; A < A₀ pushes outward; Σ_l n_l l_l = 0 gives no net force or torque.
 //!
-//! Defaults: k_a = 1 [seed], p_ref = c_s² ρ₀ = 1/3 in lattice units [assumption, physics.md §2.1, §10 item 5].
+//! Defaults: k_a = 1 \[seed\], p_ref = c_s² ρ₀ = 1/3 in lattice units [assumption, physics.md §2.1, §10 item 5].
 
 use crate::error::{Result, positive};
 use crate::force_model::{ForceModel, debug_check};
@@ -29,9 +29,12 @@ pub struct AreaPenalty {
 }
 
 impl Default for AreaPenalty {
-    /// k_a = 1 [seed], p_ref = 1/3 [assumption].
+    /// k_a = 1 \[seed\], p_ref = 1/3 \[assumption\].
     fn default() -> Self {
-        Self { k_a: DEFAULT_K_A, p_ref: DEFAULT_P_REF }
+        Self {
+            k_a: DEFAULT_K_A,
+            p_ref: DEFAULT_P_REF,
+        }
     }
 }
 
@@ -41,7 +44,10 @@ impl AreaPenalty {
     /// # Errors
     /// [`crate::MembraneError::NonPositiveParameter`] unless both are finite and > 0.
     pub fn new(k_a: f64, p_ref: f64) -> Result<Self> {
-        Ok(Self { k_a: positive("k_a", k_a)?, p_ref: positive("p_ref", p_ref)? })
+        Ok(Self {
+            k_a: positive("k_a", k_a)?,
+            p_ref: positive("p_ref", p_ref)?,
+        })
     }
 
     /// Penalty constant k_a (dimensionless).
@@ -91,7 +97,9 @@ impl ForceModel for AreaPenalty {
     fn stiffness_bound(&self, mesh: &Mesh) -> f64 {
         let x = mesh.reference();
         let n = x.len();
-        let g2: f64 = (0..n).map(|i| 0.25 * (x[next(i, n)] - x[prev(i, n)]).norm_squared()).sum();
+        let g2: f64 = (0..n)
+            .map(|i| 0.25 * (x[next(i, n)] - x[prev(i, n)]).norm_squared())
+            .sum();
         self.k_a * self.p_ref * g2 / mesh.rest_area()
     }
 }

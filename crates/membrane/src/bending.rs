@@ -4,14 +4,14 @@
 //! (length l_right), θ_v = atan2(e₁ × e₂, e₁ · e₂) is the signed turning angle (positive at a convex corner of a
 //! counter-clockwise chain) and Δθ = wrap(θ_v − θ₀,v) ∈ (−π, π]. The seed's "angle between the two elements" is
 //! read as this turning angle: with the interior angle (π − θ) the seed's signs would make a bent vertex bend
-//! further, so the turning angle is the only stable reading [derived].
+//! further, so the turning angle is the only stable reading \[derived\].
 //!
 //! **Study's law** (physics.md §6.1, seed eq. 8 with the typo "l_left t l_right" read as l_left + l_right):
 //! n_v = (n̂₁ + n̂₂)/|n̂₁ + n̂₂| (outward unit normals of the two edges),
 //! F_{v−1} = k_b Δθ w_left n_v, F_v = −k_b Δθ n_v, F_{v+1} = k_b Δθ w_right n_v, with
 //! [`BendingWeights::Seed`]: w_left = l_left/(l_left + l_right), w_right = l_right/(l_left + l_right).
-//! Here k_b is a force [force], not an energy. **This is not the gradient of V = ½ k_b Σ (θ − θ₀)²** (physics.md
-//! §6.1 [derived]); it conserves momentum (the three forces sum to zero) but each vertex triple exerts the net
+//! Here k_b is a force \[force\], not an energy. **This is not the gradient of V = ½ k_b Σ (θ − θ₀)²** (physics.md
+//! §6.1 \[derived\]); it conserves momentum (the three forces sum to zero) but each vertex triple exerts the net
 //! torque τ_v = −k_b Δθ cos(θ_v/2) (l_right − l_left) [derived: t̂₁ × n_v = t̂₂ × n_v = −cos(θ/2) for the
 //! bisector normal], non-zero on chains with unequal edges (tested). The swapped weights,
 //! [`BendingWeights::TorqueFree`] (w_left = l_right/(l_l + l_r), w_right = l_left/(l_l + l_r)), are torque-free
@@ -86,7 +86,7 @@ pub struct Bending {
 }
 
 impl Bending {
-    /// The study's law with its own weights ([`BendingWeights::Seed`]); `k_b` is a force [force].
+    /// The study's law with its own weights ([`BendingWeights::Seed`]); `k_b` is a force \[force\].
     /// The seed's cells have k_b = 0: then add no bending model at all.
     ///
     /// # Errors
@@ -100,10 +100,13 @@ impl Bending {
     /// # Errors
     /// [`crate::MembraneError::NonPositiveParameter`] unless `k_b` is finite and > 0.
     pub fn with_weights(k_b: f64, weights: BendingWeights) -> Result<Self> {
-        Ok(Self { k_b: positive("k_b", k_b)?, weights })
+        Ok(Self {
+            k_b: positive("k_b", k_b)?,
+            weights,
+        })
     }
 
-    /// Bending constant k_b [force].
+    /// Bending constant k_b \[force\].
     pub fn k_b(&self) -> f64 {
         self.k_b
     }
@@ -191,15 +194,17 @@ pub struct ExactBending {
 }
 
 impl ExactBending {
-    /// Exact bending with constant `k_b` [energy].
+    /// Exact bending with constant `k_b` \[energy\].
     ///
     /// # Errors
     /// [`crate::MembraneError::NonPositiveParameter`] unless `k_b` is finite and > 0.
     pub fn new(k_b: f64) -> Result<Self> {
-        Ok(Self { k_b: positive("k_b", k_b)? })
+        Ok(Self {
+            k_b: positive("k_b", k_b)?,
+        })
     }
 
-    /// Bending constant k_b [energy].
+    /// Bending constant k_b \[energy\].
     pub fn k_b(&self) -> f64 {
         self.k_b
     }

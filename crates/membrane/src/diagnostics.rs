@@ -16,9 +16,9 @@ use crate::{Pt2, Vec2};
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Diagnostics {
-    /// Perimeter P [length].
+    /// Perimeter P \[length\].
     pub perimeter: f64,
-    /// Enclosed (shoelace) area A [length²].
+    /// Enclosed (shoelace) area A \[length²\].
     pub area: f64,
     /// Area centroid.
     pub centroid: Pt2,
@@ -26,7 +26,7 @@ pub struct Diagnostics {
     pub stretch_ratio: f64,
     /// Taylor deformation D = (L − B)/(L + B) ∈ [0, 1).
     pub taylor_deformation: f64,
-    /// Inclination of the major axis [rad], in (−π/2, π/2].
+    /// Inclination of the major axis \[rad\], in (−π/2, π/2].
     pub inclination: f64,
     /// Reduced area 4πA/P².
     pub reduced_area: f64,

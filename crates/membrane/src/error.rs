@@ -17,7 +17,9 @@ pub enum MembraneError {
         min: usize,
     },
     /// An edge (from vertex `edge` to vertex `edge + 1 mod n`) is shorter than the accepted minimum.
-    #[error("edge {edge} has length {length:e}, below the minimum {min:e} (coincident consecutive vertices)")]
+    #[error(
+        "edge {edge} has length {length:e}, below the minimum {min:e} (coincident consecutive vertices)"
+    )]
     ZeroLengthEdge {
         /// Edge index (edge i joins vertex i to vertex i + 1 mod n).
         edge: usize,
@@ -112,7 +114,9 @@ pub enum MembraneError {
     },
     /// Two vertices of different bodies coincide (distance below [`crate::repulsion::MIN_CONTACT_DISTANCE`]), so
     /// the repulsion direction is undefined and its magnitude infinite.
-    #[error("vertex {vertex_a} of body a and vertex {vertex_b} of body b are {distance:e} apart (coincident)")]
+    #[error(
+        "vertex {vertex_a} of body a and vertex {vertex_b} of body b are {distance:e} apart (coincident)"
+    )]
     CoincidentVertices {
         /// Vertex index in body a.
         vertex_a: usize,

@@ -127,7 +127,9 @@ pub fn segments_intersect(p1: &Pt2, p2: &Pt2, q1: &Pt2, q2: &Pt2) -> bool {
     let d2 = orient(q1, q2, p2);
     let d3 = orient(p1, p2, q1);
     let d4 = orient(p1, p2, q2);
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0)) {
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
         return true;
     }
     (d1 == 0.0 && on_segment(q1, q2, p1))
@@ -159,9 +161,13 @@ pub fn find_self_intersection(x: &[Pt2]) -> Option<(usize, usize)> {
     let (lo, hi) = bounding_box(x);
     let w = (hi.x - lo.x).max(f64::MIN_POSITIVE);
     let h = (hi.y - lo.y).max(f64::MIN_POSITIVE);
-    let max_edge = (0..n).map(|i| (x[next(i, n)] - x[i]).norm()).fold(0.0, f64::max);
+    let max_edge = (0..n)
+        .map(|i| (x[next(i, n)] - x[i]).norm())
+        .fold(0.0, f64::max);
     // Cell size: at least the longest edge, and large enough that there are at most ~n cells.
-    let cell = max_edge.max((w * h / n as f64).sqrt()).max(f64::MIN_POSITIVE);
+    let cell = max_edge
+        .max((w * h / n as f64).sqrt())
+        .max(f64::MIN_POSITIVE);
     let nx = ((w / cell) as usize + 1).min(4 * n);
     let ny = ((h / cell) as usize + 1).min(4 * n);
     let cell_of = |p: f64, o: f64, m: usize| (((p - o) / cell) as usize).min(m - 1);
@@ -222,14 +228,23 @@ mod tests {
 
     #[test]
     fn unit_square_area_perimeter_centroid_moments() {
-        let x = [Pt2::new(0.0, 0.0), Pt2::new(1.0, 0.0), Pt2::new(1.0, 1.0), Pt2::new(0.0, 1.0)];
+        let x = [
+            Pt2::new(0.0, 0.0),
+            Pt2::new(1.0, 0.0),
+            Pt2::new(1.0, 1.0),
+            Pt2::new(0.0, 1.0),
+        ];
         assert_eq!(signed_area(&x), 1.0);
         assert_eq!(perimeter(&x), 4.0);
         let c = centroid(&x);
         assert!((c - Pt2::new(0.5, 0.5)).norm() < 1e-15);
         let (ixx, ixy, iyy) = second_moments(&x);
         // unit square about its centroid: 1/12, 0, 1/12 (analytic)
-        assert!((ixx - 1.0 / 12.0).abs() < 1e-15 && ixy.abs() < 1e-15 && (iyy - 1.0 / 12.0).abs() < 1e-15);
+        assert!(
+            (ixx - 1.0 / 12.0).abs() < 1e-15
+                && ixy.abs() < 1e-15
+                && (iyy - 1.0 / 12.0).abs() < 1e-15
+        );
         let mut cw = x;
         cw.reverse();
         assert_eq!(signed_area(&cw), -1.0);
@@ -237,9 +252,19 @@ mod tests {
 
     #[test]
     fn bowtie_is_found_and_square_is_not() {
-        let sq = [Pt2::new(0.0, 0.0), Pt2::new(1.0, 0.0), Pt2::new(1.0, 1.0), Pt2::new(0.0, 1.0)];
+        let sq = [
+            Pt2::new(0.0, 0.0),
+            Pt2::new(1.0, 0.0),
+            Pt2::new(1.0, 1.0),
+            Pt2::new(0.0, 1.0),
+        ];
         assert_eq!(find_self_intersection(&sq), None);
-        let bow = [Pt2::new(0.0, 0.0), Pt2::new(1.0, 1.0), Pt2::new(1.0, 0.0), Pt2::new(0.0, 1.0)];
+        let bow = [
+            Pt2::new(0.0, 0.0),
+            Pt2::new(1.0, 1.0),
+            Pt2::new(1.0, 0.0),
+            Pt2::new(0.0, 1.0),
+        ];
         assert_eq!(find_self_intersection(&bow), Some((0, 2)));
     }
 

@@ -63,7 +63,11 @@ pub struct IntegratorParams {
 impl Default for IntegratorParams {
     /// Δt = 1, one sub-step, [`StabilityPolicy::Reject`].
     fn default() -> Self {
-        Self { dt: 1.0, substeps: 1, policy: StabilityPolicy::Reject }
+        Self {
+            dt: 1.0,
+            substeps: 1,
+            policy: StabilityPolicy::Reject,
+        }
     }
 }
 
@@ -88,7 +92,11 @@ pub struct StabilityInfo {
 /// # Errors
 /// [`MembraneError::NonPositiveParameter`] for Δt or mass, [`MembraneError::InvalidParameter`] for
 /// `substeps == 0`, [`MembraneError::StabilityLimitExceeded`] (policy Reject), [`MembraneError::TooManySubsteps`].
-pub fn assess_stability(lambda: f64, mass: f64, params: &IntegratorParams) -> Result<StabilityInfo> {
+pub fn assess_stability(
+    lambda: f64,
+    mass: f64,
+    params: &IntegratorParams,
+) -> Result<StabilityInfo> {
     let dt = positive("dt", params.dt)?;
     let mass = positive("vertex_mass", mass)?;
     if params.substeps == 0 {
@@ -158,12 +166,27 @@ mod tests {
     fn stability_number_formula_and_policies() {
         let p = IntegratorParams::default();
         let info = assess_stability(2.0, 1.0, &p).unwrap();
-        assert!((info.stability_number - 0.5).abs() < 1e-15, "S = λΔt²/(4m) = 0.5");
-        assert!(matches!(assess_stability(4.0, 1.0, &p), Err(MembraneError::StabilityLimitExceeded { .. })));
-        let auto = IntegratorParams { policy: StabilityPolicy::AutoSubstep { max_substeps: 10 }, ..p };
+        assert!(
+            (info.stability_number - 0.5).abs() < 1e-15,
+            "S = λΔt²/(4m) = 0.5"
+        );
+        assert!(matches!(
+            assess_stability(4.0, 1.0, &p),
+            Err(MembraneError::StabilityLimitExceeded { .. })
+        ));
+        let auto = IntegratorParams {
+            policy: StabilityPolicy::AutoSubstep { max_substeps: 10 },
+            ..p
+        };
         let info = assess_stability(9.0, 1.0, &auto).unwrap();
-        assert_eq!(info.substeps, 5, "S1 = 2.25 -> ceil(2.25/0.5) = 5 sub-steps");
-        assert!(matches!(assess_stability(90.0, 1.0, &auto), Err(MembraneError::TooManySubsteps { .. })));
+        assert_eq!(
+            info.substeps, 5,
+            "S1 = 2.25 -> ceil(2.25/0.5) = 5 sub-steps"
+        );
+        assert!(matches!(
+            assess_stability(90.0, 1.0, &auto),
+            Err(MembraneError::TooManySubsteps { .. })
+        ));
         assert!(assess_stability(1.0, 0.0, &p).is_err());
         assert!(assess_stability(1.0, 1.0, &IntegratorParams { substeps: 0, ..p }).is_err());
     }

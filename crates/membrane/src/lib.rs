@@ -23,7 +23,7 @@
 //! Unit-agnostic; documented in lattice units as the workspace uses them (Δx = Δt = 1, ρ₀ = 1). Vertices are
 //! counter-clockwise (positive shoelace area); edge i joins vertex i to i + 1 mod n; the outward normal of edge
 //! a → b is (t_y, −t_x). Stiffness: k_s per the study's literal law F = −k_s (l − l₀) r/l, or as a tension
-//! modulus (k_e = K_s/l₀), see [`StiffnessConvention`]; k_a dimensionless with p_ref = 1/3 [assumption];
+//! modulus (k_e = K_s/l₀), see [`StiffnessConvention`]; k_a dimensionless with p_ref = 1/3 \[assumption\];
 //! bending k_b a force (study's law) or an energy ([`ExactBending`]).
 //!
 //! ## The step

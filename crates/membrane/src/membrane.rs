@@ -85,8 +85,15 @@ impl Membrane {
     }
 
     fn total_bound(&self) -> f64 {
-        self.models.iter().map(|m| m.stiffness_bound(&self.mesh)).sum::<f64>()
-            + self.custom.iter().map(|m| m.stiffness_bound(&self.mesh)).sum::<f64>()
+        self.models
+            .iter()
+            .map(|m| m.stiffness_bound(&self.mesh))
+            .sum::<f64>()
+            + self
+                .custom
+                .iter()
+                .map(|m| m.stiffness_bound(&self.mesh))
+                .sum::<f64>()
     }
 
     fn reassess(&mut self) -> Result<()> {
@@ -139,7 +146,11 @@ impl Membrane {
     /// [`MembraneError::LengthMismatch`] and the chain checks of [`mesh::validate_chain`].
     pub fn set_positions(&mut self, x: &[Pt2]) -> Result<()> {
         if x.len() != self.mesh.len() {
-            return Err(MembraneError::LengthMismatch { name: "positions", expected: self.mesh.len(), got: x.len() });
+            return Err(MembraneError::LengthMismatch {
+                name: "positions",
+                expected: self.mesh.len(),
+                got: x.len(),
+            });
         }
         mesh::validate_chain(x)?;
         self.x.copy_from_slice(x);
@@ -230,7 +241,11 @@ impl Membrane {
     pub fn element_velocities_into(&self, out: &mut [Vec2]) -> Result<()> {
         let n = self.len();
         if out.len() != n {
-            return Err(MembraneError::LengthMismatch { name: "out", expected: n, got: out.len() });
+            return Err(MembraneError::LengthMismatch {
+                name: "out",
+                expected: n,
+                got: out.len(),
+            });
         }
         for (i, o) in out.iter_mut().enumerate() {
             *o = (self.v[i] + self.v[next(i, n)]) * 0.5;
@@ -260,8 +275,15 @@ impl Membrane {
 
     /// Total elastic energy Σ_models E (nominal energy for non-gradient models).
     pub fn energy(&self) -> f64 {
-        self.models.iter().map(|m| m.energy(&self.mesh, &self.x)).sum::<f64>()
-            + self.custom.iter().map(|m| m.energy(&self.mesh, &self.x)).sum::<f64>()
+        self.models
+            .iter()
+            .map(|m| m.energy(&self.mesh, &self.x))
+            .sum::<f64>()
+            + self
+                .custom
+                .iter()
+                .map(|m| m.energy(&self.mesh, &self.x))
+                .sum::<f64>()
     }
 
     /// Shape diagnostics of the current configuration (perimeter, area, centroid, δp, Taylor deformation,
@@ -284,13 +306,30 @@ impl Membrane {
     pub fn step(&mut self, u_fluid: &[Vec2]) -> Result<StepReport> {
         let n = self.len();
         if u_fluid.len() != n {
-            return Err(MembraneError::LengthMismatch { name: "u_fluid", expected: n, got: u_fluid.len() });
+            return Err(MembraneError::LengthMismatch {
+                name: "u_fluid",
+                expected: n,
+                got: u_fluid.len(),
+            });
         }
-        if let Some(index) = u_fluid.iter().position(|u| !(u.x.is_finite() && u.y.is_finite())) {
-            return Err(MembraneError::NonFiniteInput { name: "u_fluid", index });
+        if let Some(index) = u_fluid
+            .iter()
+            .position(|u| !(u.x.is_finite() && u.y.is_finite()))
+        {
+            return Err(MembraneError::NonFiniteInput {
+                name: "u_fluid",
+                index,
+            });
         }
-        if let Some(index) = self.f_external.iter().position(|u| !(u.x.is_finite() && u.y.is_finite())) {
-            return Err(MembraneError::NonFiniteInput { name: "external forces", index });
+        if let Some(index) = self
+            .f_external
+            .iter()
+            .position(|u| !(u.x.is_finite() && u.y.is_finite()))
+        {
+            return Err(MembraneError::NonFiniteInput {
+                name: "external forces",
+                index,
+            });
         }
         let s = self.stability.substeps;
         let dt = self.params.dt;
@@ -302,8 +341,9 @@ impl Membrane {
             for _ in 0..s {
                 self.accumulate_internal();
                 finite_vec("internal forces", "force", &self.f_internal)?;
-                for i in 0..n {
-                    self.x[i] += u_fluid[i] * sub + (self.f_internal[i] + self.f_external[i]) * mobility_dt;
+                let forces = self.f_internal.iter().zip(&self.f_external);
+                for ((x, u), (fi, fe)) in self.x.iter_mut().zip(u_fluid).zip(forces) {
+                    *x += u * sub + (fi + fe) * mobility_dt;
                 }
                 finite_pts("position update", &self.x)?;
             }
@@ -316,7 +356,9 @@ impl Membrane {
         }
         if self.has_history {
             for i in 0..n {
-                self.v[i] = (self.x[i].coords * 1.5 - self.scratch_x[i].coords * 2.0 + self.x_prev[i].coords * 0.5) / dt;
+                self.v[i] = (self.x[i].coords * 1.5 - self.scratch_x[i].coords * 2.0
+                    + self.x_prev[i].coords * 0.5)
+                    / dt;
             }
         } else {
             for i in 0..n {
@@ -326,20 +368,31 @@ impl Membrane {
         std::mem::swap(&mut self.x_prev, &mut self.scratch_x);
         self.has_history = true;
         self.steps += 1;
-        Ok(StepReport { substeps: s, stability_number: self.stability.stability_number })
+        Ok(StepReport {
+            substeps: s,
+            stability_number: self.stability.stability_number,
+        })
     }
 }
 
 fn finite_vec(stage: &'static str, quantity: &'static str, v: &[Vec2]) -> Result<()> {
     match v.iter().position(|u| !(u.x.is_finite() && u.y.is_finite())) {
-        Some(vertex) => Err(MembraneError::NonFiniteState { stage, quantity, vertex }),
+        Some(vertex) => Err(MembraneError::NonFiniteState {
+            stage,
+            quantity,
+            vertex,
+        }),
         None => Ok(()),
     }
 }
 
 fn finite_pts(stage: &'static str, v: &[Pt2]) -> Result<()> {
     match v.iter().position(|u| !(u.x.is_finite() && u.y.is_finite())) {
-        Some(vertex) => Err(MembraneError::NonFiniteState { stage, quantity: "position", vertex }),
+        Some(vertex) => Err(MembraneError::NonFiniteState {
+            stage,
+            quantity: "position",
+            vertex,
+        }),
         None => Ok(()),
     }
 }

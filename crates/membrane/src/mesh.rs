@@ -34,7 +34,9 @@ impl Mesh {
     pub fn from_reference(reference: Vec<Pt2>) -> Result<Self> {
         validate_chain(&reference)?;
         let n = reference.len();
-        let rest_lengths: Vec<f64> = (0..n).map(|i| (reference[next(i, n)] - reference[i]).norm()).collect();
+        let rest_lengths: Vec<f64> = (0..n)
+            .map(|i| (reference[next(i, n)] - reference[i]).norm())
+            .collect();
         let rest_angles = (0..n)
             .map(|i| {
                 let e1 = reference[i] - reference[prev(i, n)];
@@ -44,7 +46,13 @@ impl Mesh {
             .collect();
         let rest_area = geometry::signed_area(&reference);
         let rest_perimeter = rest_lengths.iter().sum();
-        Ok(Self { reference, rest_lengths, rest_angles, rest_area, rest_perimeter })
+        Ok(Self {
+            reference,
+            rest_lengths,
+            rest_angles,
+            rest_area,
+            rest_perimeter,
+        })
     }
 
     /// Number of vertices n (equal to the number of edges).
@@ -62,22 +70,22 @@ impl Mesh {
         &self.reference
     }
 
-    /// Rest lengths l₀ᵢ of edges i → i+1 [length].
+    /// Rest lengths l₀ᵢ of edges i → i+1 \[length\].
     pub fn rest_lengths(&self) -> &[f64] {
         &self.rest_lengths
     }
 
-    /// Rest turning angles θ₀ᵢ at vertices [rad], in (−π, π]; they sum to 2π.
+    /// Rest turning angles θ₀ᵢ at vertices \[rad\], in (−π, π]; they sum to 2π.
     pub fn rest_angles(&self) -> &[f64] {
         &self.rest_angles
     }
 
-    /// Rest enclosed area A₀ (shoelace) [length²].
+    /// Rest enclosed area A₀ (shoelace) \[length²\].
     pub fn rest_area(&self) -> f64 {
         self.rest_area
     }
 
-    /// Rest perimeter P₀ = Σ l₀ᵢ [length].
+    /// Rest perimeter P₀ = Σ l₀ᵢ \[length\].
     pub fn rest_perimeter(&self) -> f64 {
         self.rest_perimeter
     }
@@ -137,7 +145,10 @@ pub fn validate_chain(x: &[Pt2]) -> Result<()> {
         return Err(MembraneError::TooFewVertices { n, min: 3 });
     }
     if let Some(index) = x.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
-        return Err(MembraneError::NonFiniteInput { name: "positions", index });
+        return Err(MembraneError::NonFiniteInput {
+            name: "positions",
+            index,
+        });
     }
     let (lo, hi) = geometry::bounding_box(x);
     let extent = (hi.x - lo.x).max(hi.y - lo.y);
@@ -145,7 +156,11 @@ pub fn validate_chain(x: &[Pt2]) -> Result<()> {
     for i in 0..n {
         let length = (x[next(i, n)] - x[i]).norm();
         if length <= min {
-            return Err(MembraneError::ZeroLengthEdge { edge: i, length, min });
+            return Err(MembraneError::ZeroLengthEdge {
+                edge: i,
+                length,
+                min,
+            });
         }
     }
     let area = geometry::signed_area(x);

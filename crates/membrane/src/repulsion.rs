@@ -3,7 +3,7 @@
 //! **Law** (physics.md §6.1, seed): for two vertices at distance d (lattice units),
 //! |F| = C √(Δx / d⁵), C = 10⁻⁴/(8√2) ([`SEED_REPULSION_STRENGTH`]), directed along the separation so that it
 //! pushes the vertices apart (F on vertex 1 = |F| (x₁ − x₂)/d, equal and opposite on vertex 2). The seed's
-//! "n₁⁻" is read as this separation direction [assumption]. It acts only for d < d_c, the cut-off, which the
+//! "n₁⁻" is read as this separation direction \[assumption\]. It acts only for d < d_c, the cut-off, which the
 //! seed does not state: default d_c = 2Δx [assumption, physics.md §6.1 "minimum allowed distance Δx"]. The
 //! truncation is [`Truncation::Hard`] by default (the literal law up to d_c, zero beyond); the energy is shifted
 //! to vanish at d_c, E(d) = (2/3) C √Δx (d^{−3/2} − d_c^{−3/2}). [`Truncation::ForceShifted`] subtracts F(d_c)
@@ -46,9 +46,9 @@ pub enum Truncation {
 pub struct RepulsionParams {
     /// Strength C [force × length^{2}] (default [`SEED_REPULSION_STRENGTH`]).
     pub strength: f64,
-    /// Grid spacing Δx entering √(Δx/d⁵) [length] (default 1).
+    /// Grid spacing Δx entering √(Δx/d⁵) \[length\] (default 1).
     pub dx: f64,
-    /// Cut-off distance d_c [length] (default [`DEFAULT_CUTOFF`] = 2Δx).
+    /// Cut-off distance d_c \[length\] (default [`DEFAULT_CUTOFF`] = 2Δx).
     pub cutoff: f64,
     /// Truncation at the cut-off (default [`Truncation::Hard`]).
     pub truncation: Truncation,
@@ -56,7 +56,12 @@ pub struct RepulsionParams {
 
 impl Default for RepulsionParams {
     fn default() -> Self {
-        Self { strength: SEED_REPULSION_STRENGTH, dx: 1.0, cutoff: DEFAULT_CUTOFF, truncation: Truncation::Hard }
+        Self {
+            strength: SEED_REPULSION_STRENGTH,
+            dx: 1.0,
+            cutoff: DEFAULT_CUTOFF,
+            truncation: Truncation::Hard,
+        }
     }
 }
 
@@ -122,7 +127,10 @@ impl Wall {
     /// normal that is not of unit length.
     pub fn new(point: Pt2, normal: Vec2) -> Result<Self> {
         if !(point.x.is_finite() && point.y.is_finite()) {
-            return Err(MembraneError::NonFiniteInput { name: "wall.point", index: 0 });
+            return Err(MembraneError::NonFiniteInput {
+                name: "wall.point",
+                index: 0,
+            });
         }
         let len = normal.norm();
         if !len.is_finite() || (len - 1.0).abs() > 1e-9 {
@@ -182,10 +190,17 @@ impl RepulsionScratch {
 
 fn check_lengths(name_x: &'static str, x: &[Pt2], name_f: &'static str, f: &[Vec2]) -> Result<()> {
     if x.len() != f.len() {
-        return Err(MembraneError::LengthMismatch { name: name_f, expected: x.len(), got: f.len() });
+        return Err(MembraneError::LengthMismatch {
+            name: name_f,
+            expected: x.len(),
+            got: f.len(),
+        });
     }
     if let Some(index) = x.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
-        return Err(MembraneError::NonFiniteInput { name: name_x, index });
+        return Err(MembraneError::NonFiniteInput {
+            name: name_x,
+            index,
+        });
     }
     Ok(())
 }
@@ -210,7 +225,10 @@ pub fn accumulate_repulsion(
     params.validate()?;
     check_lengths("a", a, "fa", fa)?;
     check_lengths("b", b, "fb", fb)?;
-    let mut report = RepulsionReport { pairs: 0, min_distance: f64::INFINITY };
+    let mut report = RepulsionReport {
+        pairs: 0,
+        min_distance: f64::INFINITY,
+    };
     if a.is_empty() || b.is_empty() {
         return Ok(report);
     }
@@ -282,7 +300,11 @@ pub fn accumulate_repulsion(
                     }
                     let d = d2.sqrt();
                     if d <= dmin {
-                        return Err(MembraneError::CoincidentVertices { vertex_a: i, vertex_b: j, distance: d });
+                        return Err(MembraneError::CoincidentVertices {
+                            vertex_a: i,
+                            vertex_b: j,
+                            distance: d,
+                        });
                     }
                     let force = r * (params.force_magnitude(d) / d);
                     fa[i] += force;
@@ -309,7 +331,11 @@ pub fn repulsion_energy(a: &[Pt2], b: &[Pt2], params: &RepulsionParams) -> Resul
             let d = (p - q).norm();
             if d < params.cutoff {
                 if d <= dmin {
-                    return Err(MembraneError::CoincidentVertices { vertex_a: i, vertex_b: j, distance: d });
+                    return Err(MembraneError::CoincidentVertices {
+                        vertex_a: i,
+                        vertex_b: j,
+                        distance: d,
+                    });
                 }
                 e += params.pair_energy(d);
             }
@@ -334,14 +360,20 @@ pub fn accumulate_wall_repulsion(
     params.validate()?;
     check_lengths("x", x, "f", f)?;
     let dmin = MIN_CONTACT_DISTANCE * params.dx;
-    let mut report = RepulsionReport { pairs: 0, min_distance: f64::INFINITY };
+    let mut report = RepulsionReport {
+        pairs: 0,
+        min_distance: f64::INFINITY,
+    };
     for (i, p) in x.iter().enumerate() {
         let d = wall.distance(p);
         if d >= params.cutoff {
             continue;
         }
         if d <= dmin {
-            return Err(MembraneError::WallPenetration { vertex: i, distance: d });
+            return Err(MembraneError::WallPenetration {
+                vertex: i,
+                distance: d,
+            });
         }
         f[i] += wall.normal * params.force_magnitude(d);
         report.pairs += 1;
@@ -362,7 +394,10 @@ pub fn wall_repulsion_energy(x: &[Pt2], wall: &Wall, params: &RepulsionParams) -
         let d = wall.distance(p);
         if d < params.cutoff {
             if d <= dmin {
-                return Err(MembraneError::WallPenetration { vertex: i, distance: d });
+                return Err(MembraneError::WallPenetration {
+                    vertex: i,
+                    distance: d,
+                });
             }
             e += params.pair_energy(d);
         }

@@ -73,7 +73,12 @@ pub fn circle(center: Pt2, radius: f64, spacing: f64) -> Result<Vec<Pt2>> {
 
 /// Samples a closed smooth parametric curve `f(t)`, t ∈ [t0, t0 + period), at n points of equal arc length
 /// (n from `spacing`), returned counter-clockwise.
-fn equal_arc_length(f: impl Fn(f64) -> Pt2, t0: f64, period: f64, spacing: f64) -> Result<Vec<Pt2>> {
+fn equal_arc_length(
+    f: impl Fn(f64) -> Pt2,
+    t0: f64,
+    period: f64,
+    spacing: f64,
+) -> Result<Vec<Pt2>> {
     // Dense reference polyline for the arc-length table.
     let dense = 20_000usize;
     let mut s = Vec::with_capacity(dense + 1);
@@ -94,7 +99,13 @@ fn equal_arc_length(f: impl Fn(f64) -> Pt2, t0: f64, period: f64, spacing: f64) 
     Ok(resample(&f, t0, period, &s, n))
 }
 
-fn equal_arc_length_with(f: impl Fn(f64) -> Pt2, t0: f64, period: f64, n: usize, dense: usize) -> Result<Vec<Pt2>> {
+fn equal_arc_length_with(
+    f: impl Fn(f64) -> Pt2,
+    t0: f64,
+    period: f64,
+    n: usize,
+    dense: usize,
+) -> Result<Vec<Pt2>> {
     let mut s = Vec::with_capacity(dense + 1);
     s.push(0.0);
     let mut prev = f(t0);
@@ -118,7 +129,11 @@ fn resample(f: &impl Fn(f64) -> Pt2, t0: f64, period: f64, s: &[f64], n: usize) 
             seg += 1;
         }
         let ds = s[seg + 1] - s[seg];
-        let frac = if ds > 0.0 { ((target - s[seg]) / ds).clamp(0.0, 1.0) } else { 0.0 };
+        let frac = if ds > 0.0 {
+            ((target - s[seg]) / ds).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let t = t0 + period * (seg as f64 + frac) / dense as f64;
         out.push(f(t));
     }
@@ -137,7 +152,12 @@ pub fn ellipse(center: Pt2, a: f64, b: f64, spacing: f64) -> Result<Vec<Pt2>> {
     positive("a", a)?;
     positive("b", b)?;
     positive("spacing", spacing)?;
-    equal_arc_length(|t| center + Vec2::new(a * t.cos(), b * t.sin()), 0.0, TAU, spacing)
+    equal_arc_length(
+        |t| center + Vec2::new(a * t.cos(), b * t.sin()),
+        0.0,
+        TAU,
+        spacing,
+    )
 }
 
 /// Thickness option of the biconcave section.
@@ -160,15 +180,19 @@ pub fn biconcave_point(r: f64, scale: f64, chi: f64) -> Pt2 {
     let s = chi.sin();
     let s2 = s * s;
     let [c0, c2, c4] = BICONCAVE_COEFFICIENTS;
-    Pt2::new(r * s, 0.5 * r * scale * (c0 + c2 * s2 + c4 * s2 * s2) * chi.cos())
+    Pt2::new(
+        r * s,
+        0.5 * r * scale * (c0 + c2 * s2 + c4 * s2 * s2) * chi.cos(),
+    )
 }
 
 /// Reduced area 4πA/P² of the smooth biconcave curve with thickness factor `scale` (evaluated on a
 /// 20,000-vertex polygon, accurate to ~10⁻⁸).
 pub fn biconcave_reduced_area(scale: f64) -> f64 {
     let m = 20_000;
-    let pts: Vec<Pt2> =
-        (0..m).map(|k| biconcave_point(1.0, scale, -FRAC_PI_2 + TAU * k as f64 / m as f64)).collect();
+    let pts: Vec<Pt2> = (0..m)
+        .map(|k| biconcave_point(1.0, scale, -FRAC_PI_2 + TAU * k as f64 / m as f64))
+        .collect();
     let a = crate::geometry::signed_area(&pts).abs();
     let p = crate::geometry::perimeter(&pts);
     4.0 * PI * a / (p * p)
@@ -210,7 +234,12 @@ pub fn biconcave_scale_for_reduced_area(target: f64) -> Result<f64> {
 ///
 /// # Errors
 /// Non-positive size/spacing/scale, unreachable reduced area, too many vertices.
-pub fn biconcave(center: Pt2, half_width: f64, spacing: f64, thickness: BiconcaveThickness) -> Result<Vec<Pt2>> {
+pub fn biconcave(
+    center: Pt2,
+    half_width: f64,
+    spacing: f64,
+    thickness: BiconcaveThickness,
+) -> Result<Vec<Pt2>> {
     finite_point("center", &center)?;
     positive("half_width", half_width)?;
     positive("spacing", spacing)?;

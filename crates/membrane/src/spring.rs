@@ -53,7 +53,10 @@ impl Stretching {
     /// # Errors
     /// [`crate::MembraneError::NonPositiveParameter`] if `k_s` is not finite and > 0.
     pub fn with_convention(k_s: f64, convention: StiffnessConvention) -> Result<Self> {
-        Ok(Self { k_s: positive("k_s", k_s)?, convention })
+        Ok(Self {
+            k_s: positive("k_s", k_s)?,
+            convention,
+        })
     }
 
     /// The stiffness parameter k_s as given.

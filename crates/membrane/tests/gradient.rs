@@ -8,8 +8,8 @@ mod common;
 use common::*;
 use membrane::repulsion::{self, RepulsionParams, Truncation, Wall};
 use membrane::{
-    AreaPenalty, Bending, BendingWeights, ExactBending, ForceModel, Mesh, Model, Pt2, StiffnessConvention, Stretching,
-    Vec2,
+    AreaPenalty, Bending, BendingWeights, ExactBending, ForceModel, Mesh, Model, Pt2,
+    StiffnessConvention, Stretching, Vec2,
 };
 use proptest::prelude::*;
 
@@ -21,7 +21,16 @@ struct Case {
 }
 
 fn case() -> impl Strategy<Value = Case> {
-    (6usize..28, 4.0f64..15.0, any::<u64>(), 0.0f64..0.12, 0.8f64..1.25, 0.8f64..1.25, -0.2f64..0.2, 0.0f64..0.12)
+    (
+        6usize..28,
+        4.0f64..15.0,
+        any::<u64>(),
+        0.0f64..0.12,
+        0.8f64..1.25,
+        0.8f64..1.25,
+        -0.2f64..0.2,
+        0.0f64..0.12,
+    )
         .prop_map(|(n, r, seed, noise_ref, sx, sy, shear, noise)| {
             let mut g = Lcg(seed);
             let spacing = std::f64::consts::TAU * r / n as f64;
@@ -29,11 +38,13 @@ fn case() -> impl Strategy<Value = Case> {
                 .into_iter()
                 .map(|p| p + Vec2::new(g.sym(), g.sym()) * (noise_ref * spacing))
                 .collect();
-            let mesh = Mesh::from_reference(reference.clone()).expect("small noise keeps the chain simple");
+            let mesh = Mesh::from_reference(reference.clone())
+                .expect("small noise keeps the chain simple");
             let x = reference
                 .iter()
                 .map(|p| {
-                    Pt2::new(sx * p.x + shear * p.y, sy * p.y) + Vec2::new(g.sym(), g.sym()) * (noise * spacing)
+                    Pt2::new(sx * p.x + shear * p.y, sy * p.y)
+                        + Vec2::new(g.sym(), g.sym()) * (noise * spacing)
                 })
                 .collect();
             Case { mesh, x }
@@ -54,7 +65,9 @@ fn exact_models() -> impl Strategy<Value = Model> {
 fn all_models() -> impl Strategy<Value = Model> {
     prop_oneof![
         exact_models(),
-        (1e-3f64..1.0).prop_map(|k| Model::from(Bending::with_weights(k, BendingWeights::TorqueFree).unwrap())),
+        (1e-3f64..1.0).prop_map(|k| Model::from(
+            Bending::with_weights(k, BendingWeights::TorqueFree).unwrap()
+        )),
     ]
 }
 
@@ -239,28 +252,47 @@ fn study_bending_is_not_a_gradient_exact_bending_is() {
         Pt2::new(-1.0, 1.5),
     ];
     let mesh = Mesh::from_reference(reference.clone()).unwrap();
-    let x: Vec<Pt2> = reference.iter().enumerate().map(|(i, p)| p + Vec2::new(0.1 * (i as f64).sin(), 0.07 * i as f64)).collect();
+    let x: Vec<Pt2> = reference
+        .iter()
+        .enumerate()
+        .map(|(i, p)| p + Vec2::new(0.1 * (i as f64).sin(), 0.07 * i as f64))
+        .collect();
     let study = Bending::new(0.5).unwrap();
     assert!(!study.is_exact_gradient());
     let a_study = asymmetry(&jacobian(&study, &mesh, &x, 1e-6));
-    assert!(a_study > 0.05, "study bending Jacobian asymmetry {a_study:e} should be O(1) (not a gradient, physics.md §6.1)");
+    assert!(
+        a_study > 0.05,
+        "study bending Jacobian asymmetry {a_study:e} should be O(1) (not a gradient, physics.md §6.1)"
+    );
     let exact = ExactBending::new(0.5).unwrap();
     let a_exact = asymmetry(&jacobian(&exact, &mesh, &x, 1e-6));
-    assert!(a_exact < 1e-6, "exact bending Jacobian asymmetry {a_exact:e} should vanish (Hessian is symmetric)");
+    assert!(
+        a_exact < 1e-6,
+        "exact bending Jacobian asymmetry {a_exact:e} should vanish (Hessian is symmetric)"
+    );
 }
 
 #[test]
 fn study_bending_seed_weights_torque_free_on_equal_edges_and_zero_at_rest() {
     // Current chain: regular 12-gon (equal edges); reference: a noisy 12-gon, so Δθ ≠ 0.
     let mut g = Lcg(7);
-    let reference: Vec<Pt2> = ngon(12, 5.0, 0.0).into_iter().map(|p| p + Vec2::new(g.sym(), g.sym()) * 0.2).collect();
+    let reference: Vec<Pt2> = ngon(12, 5.0, 0.0)
+        .into_iter()
+        .map(|p| p + Vec2::new(g.sym(), g.sym()) * 0.2)
+        .collect();
     let mesh = Mesh::from_reference(reference.clone()).unwrap();
     let x = ngon(12, 5.0, 0.1);
     let m = Bending::new(0.3).unwrap();
     let f = forces(&m, &mesh, &x);
     let (sf, tq, scale) = net(&x, &f);
     assert!(scale > 1e-3, "the test chain must be loaded");
-    assert!(sf.norm() < 1e-14 && tq.abs() < 1e-12 * scale, "seed weights on equal edges: force {sf:?}, torque {tq:e}");
+    assert!(
+        sf.norm() < 1e-14 && tq.abs() < 1e-12 * scale,
+        "seed weights on equal edges: force {sf:?}, torque {tq:e}"
+    );
     let f0 = forces(&m, &mesh, &reference);
-    assert!(f0.iter().all(|v| v.norm() < 1e-15), "zero force in the reference state");
+    assert!(
+        f0.iter().all(|v| v.norm() < 1e-15),
+        "zero force in the reference state"
+    );
 }

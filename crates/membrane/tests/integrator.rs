@@ -4,18 +4,31 @@
 mod common;
 
 use common::*;
-use membrane::{AreaPenalty, IntegratorParams, Membrane, MembraneError, Mesh, Pt2, Stretching, Vec2};
+use membrane::{
+    AreaPenalty, IntegratorParams, Membrane, MembraneError, Mesh, Pt2, Stretching, Vec2,
+};
 
 fn bare(n: usize, density: f64, substeps: usize) -> Membrane {
     let mesh = Mesh::from_reference(ngon(n, 5.0, 0.0)).unwrap();
-    Membrane::new(mesh, density, IntegratorParams { substeps, ..Default::default() }).unwrap()
+    Membrane::new(
+        mesh,
+        density,
+        IntegratorParams {
+            substeps,
+            ..Default::default()
+        },
+    )
+    .unwrap()
 }
 
 #[test]
 fn vertex_mass_is_density_times_area_over_n() {
     let m = bare(40, 1.1, 1);
     let expected = 1.1 * m.mesh().rest_area() / 40.0;
-    assert!((m.vertex_mass() - expected).abs() < 1e-15 * expected, "m_v = rho A0 / n (physics.md §6.2)");
+    assert!(
+        (m.vertex_mass() - expected).abs() < 1e-15 * expected,
+        "m_v = rho A0 / n (physics.md §6.2)"
+    );
 }
 
 #[test]
@@ -27,9 +40,17 @@ fn constant_fluid_velocity_advects_exactly() {
         m.step(&u).unwrap();
     }
     for (p, q) in m.positions().iter().zip(&x0) {
-        assert!((p - q - Vec2::new(0.1, -0.2)).norm() < 1e-14, "x = x0 + u t");
+        assert!(
+            (p - q - Vec2::new(0.1, -0.2)).norm() < 1e-14,
+            "x = x0 + u t"
+        );
     }
-    assert!(m.velocities().iter().all(|v| (v - Vec2::new(0.01, -0.02)).norm() < 1e-14), "v = u");
+    assert!(
+        m.velocities()
+            .iter()
+            .all(|v| (v - Vec2::new(0.01, -0.02)).norm() < 1e-14),
+        "v = u"
+    );
 }
 
 #[test]
@@ -43,11 +64,15 @@ fn constant_force_gives_half_f_over_m_dt2_per_step_for_any_substeps() {
         let x0 = m.positions().to_vec();
         for _ in 0..7 {
             m.external_forces_mut().iter_mut().for_each(|e| *e += f);
-            m.step(&vec![Vec2::zeros(); 10]).unwrap();
+            m.step(&[Vec2::zeros(); 10]).unwrap();
         }
         let disp = f * (0.5 / mass) * 7.0;
         for (p, q) in m.positions().iter().zip(&x0) {
-            assert!((p - q - disp).norm() < 1e-14, "substeps {substeps}: displacement {:?} vs {disp:?}", p - q);
+            assert!(
+                (p - q - disp).norm() < 1e-14,
+                "substeps {substeps}: displacement {:?} vs {disp:?}",
+                p - q
+            );
         }
         for v in m.velocities() {
             assert!((v - f * (0.5 / mass)).norm() < 1e-14, "v = F/(2m) Δt");
@@ -63,10 +88,17 @@ fn backward_velocity_is_exact_for_a_quadratic_trajectory() {
     for n in 0..6 {
         let u = vec![a * n as f64; 8];
         m.step(&u).unwrap();
-        let expected = if n == 0 { Vec2::zeros() } else { a * (n as f64 + 0.5) };
+        let expected = if n == 0 {
+            Vec2::zeros()
+        } else {
+            a * (n as f64 + 0.5)
+        };
         // First step: first-order formula (no history) gives (x1 − x0)/Δt = u_0 = 0.
         for v in m.velocities() {
-            assert!((v - expected).norm() < 1e-14, "step {n}: v = {v:?}, expected {expected:?} (BDF2 on a quadratic)");
+            assert!(
+                (v - expected).norm() < 1e-14,
+                "step {n}: v = {v:?}, expected {expected:?} (BDF2 on a quadratic)"
+            );
         }
     }
     assert_eq!(m.steps(), 6);
@@ -84,18 +116,38 @@ fn external_forces_are_cleared_by_step_internal_recomputed() {
     m.external_forces_mut()[3] += Vec2::new(1e-3, 0.0);
     let u = vec![Vec2::zeros(); 16];
     m.step(&u).unwrap();
-    assert!(m.external_forces().iter().all(|f| *f == Vec2::zeros()), "external forces cleared after the step");
+    assert!(
+        m.external_forces().iter().all(|f| *f == Vec2::zeros()),
+        "external forces cleared after the step"
+    );
     // Internal forces of the last sub-step were computed at the pre-step positions: non-zero only near vertex 3
     // after one step (vertex 3 moved); recomputing at the new positions gives the restoring force.
     let f = m.compute_internal_forces().unwrap().to_vec();
-    assert!(f[3].x < 0.0, "restoring internal force on the pulled vertex, got {:?}", f[3]);
+    assert!(
+        f[3].x < 0.0,
+        "restoring internal force on the pulled vertex, got {:?}",
+        f[3]
+    );
     // A rejected input leaves the state and the external forces untouched.
     m.external_forces_mut()[0] += Vec2::new(1.0, 0.0);
     let x = m.positions().to_vec();
     let mut bad = u.clone();
     bad[5].y = f64::NAN;
-    assert!(matches!(m.step(&bad), Err(MembraneError::NonFiniteInput { name: "u_fluid", index: 5 })));
-    assert!(matches!(m.step(&u[..3]), Err(MembraneError::LengthMismatch { name: "u_fluid", expected: 16, got: 3 })));
+    assert!(matches!(
+        m.step(&bad),
+        Err(MembraneError::NonFiniteInput {
+            name: "u_fluid",
+            index: 5
+        })
+    ));
+    assert!(matches!(
+        m.step(&u[..3]),
+        Err(MembraneError::LengthMismatch {
+            name: "u_fluid",
+            expected: 16,
+            got: 3
+        })
+    ));
     assert_eq!(m.positions(), &x[..]);
     assert_eq!(m.external_forces()[0], Vec2::new(1.0, 0.0));
 }
@@ -107,14 +159,23 @@ fn element_velocities_are_vertex_means_and_forces_split_half_half() {
     m.step(&u).unwrap();
     let mut ue = vec![Vec2::zeros(); 6];
     m.element_velocities_into(&mut ue).unwrap();
-    assert!((ue[5] - Vec2::new(2.5e-3, 0.0)).norm() < 1e-15, "element 5 joins vertices 5 and 0");
+    assert!(
+        (ue[5] - Vec2::new(2.5e-3, 0.0)).norm() < 1e-15,
+        "element 5 joins vertices 5 and 0"
+    );
     let mut f = vec![Vec2::zeros(); 6];
     let fe = vec![Vec2::new(1.0, 2.0); 6];
     m.mesh().accumulate_element_forces(&fe, &mut f);
-    assert!(f.iter().all(|v| (v - Vec2::new(1.0, 2.0)).norm() < 1e-15), "½/½ split of uniform element forces");
+    assert!(
+        f.iter().all(|v| (v - Vec2::new(1.0, 2.0)).norm() < 1e-15),
+        "½/½ split of uniform element forces"
+    );
     let mut c = vec![Pt2::origin(); 6];
     m.mesh().element_centroids_into(m.positions(), &mut c);
-    assert!((c[0] - Pt2::from((m.positions()[0].coords + m.positions()[1].coords) * 0.5)).norm() < 1e-15);
+    assert!(
+        (c[0] - Pt2::from((m.positions()[0].coords + m.positions()[1].coords) * 0.5)).norm()
+            < 1e-15
+    );
 }
 
 #[test]
@@ -122,8 +183,14 @@ fn set_positions_validates_and_resets_history() {
     let mut m = bare(8, 1.0, 1);
     let mut x = m.positions().to_vec();
     x.reverse();
-    assert!(matches!(m.set_positions(&x), Err(MembraneError::NonPositiveArea { .. })));
-    assert!(matches!(m.set_positions(&x[..4]), Err(MembraneError::LengthMismatch { .. })));
+    assert!(matches!(
+        m.set_positions(&x),
+        Err(MembraneError::NonPositiveArea { .. })
+    ));
+    assert!(matches!(
+        m.set_positions(&x[..4]),
+        Err(MembraneError::LengthMismatch { .. })
+    ));
 }
 
 #[cfg(feature = "serde")]

@@ -9,7 +9,8 @@ mod common;
 
 use common::*;
 use membrane::{
-    AreaPenalty, ExactBending, IntegratorParams, Membrane, Mesh, Pt2, StabilityPolicy, Stretching, Vec2, diagnostics,
+    AreaPenalty, ExactBending, IntegratorParams, Membrane, Mesh, Pt2, StabilityPolicy, Stretching,
+    Vec2, diagnostics,
 };
 
 struct ShapeError {
@@ -35,7 +36,12 @@ fn shape_error(m: &Membrane) -> ShapeError {
     }
     let area = (diagnostics::area(x) / mesh.rest_area() - 1.0).abs();
     let (taylor, _) = diagnostics::taylor_deformation_and_inclination(x);
-    ShapeError { edge, angle, area, taylor }
+    ShapeError {
+        edge,
+        angle,
+        area,
+        taylor,
+    }
 }
 
 fn cell(k_b: Option<f64>) -> Membrane {
@@ -58,7 +64,8 @@ fn relax(m: &mut Membrane, steps: usize) -> f64 {
     let mut worst_area: f64 = 0.0;
     for _ in 0..steps {
         m.step(&u).unwrap();
-        worst_area = worst_area.max((diagnostics::area(m.positions()) / m.mesh().rest_area() - 1.0).abs());
+        worst_area =
+            worst_area.max((diagnostics::area(m.positions()) / m.mesh().rest_area() - 1.0).abs());
     }
     worst_area
 }
@@ -67,15 +74,37 @@ fn relax(m: &mut Membrane, steps: usize) -> f64 {
 fn stretched_circle_returns_to_rest_shape() {
     // Uniform 20% dilation, no bending (the seed's cells have k_b = 0).
     let mut m = cell(None);
-    let x: Vec<Pt2> = m.positions().iter().map(|p| Pt2::from(p.coords * 1.2)).collect();
+    let x: Vec<Pt2> = m
+        .positions()
+        .iter()
+        .map(|p| Pt2::from(p.coords * 1.2))
+        .collect();
     m.set_positions(&x).unwrap();
     relax(&mut m, 4000);
     let e = shape_error(&m);
-    eprintln!("stretched: edge {:e}, angle {:e}, area {:e}, D {:e}", e.edge, e.angle, e.area, e.taylor);
-    assert!(e.edge < 1e-6, "edge-length error {:e} after relaxation (tolerance 1e-6)", e.edge);
-    assert!(e.area < 1e-6, "area error {:e} after relaxation (tolerance 1e-6)", e.area);
-    assert!(e.taylor < 1e-6, "Taylor deformation {:e} after relaxation (tolerance 1e-6)", e.taylor);
-    assert!(m.diagnostics().stretch_ratio.abs() < 1e-6, "delta p back to 0");
+    eprintln!(
+        "stretched: edge {:e}, angle {:e}, area {:e}, D {:e}",
+        e.edge, e.angle, e.area, e.taylor
+    );
+    assert!(
+        e.edge < 1e-6,
+        "edge-length error {:e} after relaxation (tolerance 1e-6)",
+        e.edge
+    );
+    assert!(
+        e.area < 1e-6,
+        "area error {:e} after relaxation (tolerance 1e-6)",
+        e.area
+    );
+    assert!(
+        e.taylor < 1e-6,
+        "Taylor deformation {:e} after relaxation (tolerance 1e-6)",
+        e.taylor
+    );
+    assert!(
+        m.diagnostics().stretch_ratio.abs() < 1e-6,
+        "delta p back to 0"
+    );
 }
 
 /// A small, well-conditioned cell for the shape-mode tests: 24 vertices on radius 4 (spacing ≈ 1.05 Δx),
@@ -102,17 +131,36 @@ fn sheared_circle_returns_to_rest_shape_with_area_held() {
     let mut m = small_cell();
     let s = m.stability().stability_number;
     assert!(s > 0.3 && s < 1.0, "S = {s}, intended ~0.5");
-    let x: Vec<Pt2> = m.positions().iter().map(|p| Pt2::new(p.x + 0.3 * p.y, p.y)).collect();
+    let x: Vec<Pt2> = m
+        .positions()
+        .iter()
+        .map(|p| Pt2::new(p.x + 0.3 * p.y, p.y))
+        .collect();
     m.set_positions(&x).unwrap();
     let d0 = diagnostics::taylor_deformation_and_inclination(m.positions()).0;
     let worst_area = relax(&mut m, 12_000);
     let e = shape_error(&m);
-    eprintln!("sheared: D0 {d0:e}; edge {:e}, angle {:e}, area {:e}, D {:e}; worst area {worst_area:e}", e.edge, e.angle, e.area, e.taylor);
+    eprintln!(
+        "sheared: D0 {d0:e}; edge {:e}, angle {:e}, area {:e}, D {:e}; worst area {worst_area:e}",
+        e.edge, e.angle, e.area, e.taylor
+    );
     assert!(d0 > 0.1, "initial shear gives D = {d0}");
-    assert!(e.edge < 1e-5 && e.angle < 1e-5, "edge {:e} / angle {:e} errors after relaxation (tolerance 1e-5)", e.edge, e.angle);
-    assert!(e.taylor < 1e-5, "Taylor deformation {:e} after relaxation (tolerance 1e-5)", e.taylor);
+    assert!(
+        e.edge < 1e-5 && e.angle < 1e-5,
+        "edge {:e} / angle {:e} errors after relaxation (tolerance 1e-5)",
+        e.edge,
+        e.angle
+    );
+    assert!(
+        e.taylor < 1e-5,
+        "Taylor deformation {:e} after relaxation (tolerance 1e-5)",
+        e.taylor
+    );
     // Area stays within 0.1% throughout (k_a = 1 "conserves the enclosed area", physics.md §9.4).
-    assert!(worst_area < 1e-3, "area deviation up to {worst_area:e} while relaxing (tolerance 1e-3)");
+    assert!(
+        worst_area < 1e-3,
+        "area deviation up to {worst_area:e} while relaxing (tolerance 1e-3)"
+    );
 }
 
 /// Equilibrium radius of a regular n-gon (rest radius r0) under an outward radial force f per vertex, with
@@ -120,10 +168,15 @@ fn sheared_circle_returns_to_rest_shape_with_area_held() {
 /// f + k_a p_ref (1 − A/A₀) R sin(2π/n) = 2 k (2R sin(π/n) − l₀) sin(π/n), A = ½ n R² sin(2π/n).
 fn inflated_radius(n: usize, r0: f64, k: f64, kp: f64, f: f64) -> f64 {
     let nf = n as f64;
-    let (s1, s2) = ((std::f64::consts::PI / nf).sin(), (std::f64::consts::TAU / nf).sin());
+    let (s1, s2) = (
+        (std::f64::consts::PI / nf).sin(),
+        (std::f64::consts::TAU / nf).sin(),
+    );
     let l0 = 2.0 * r0 * s1;
     let a0 = 0.5 * nf * r0 * r0 * s2;
-    let g = |r: f64| 2.0 * k * (2.0 * r * s1 - l0) * s1 - f - kp * (1.0 - 0.5 * nf * r * r * s2 / a0) * r * s2;
+    let g = |r: f64| {
+        2.0 * k * (2.0 * r * s1 - l0) * s1 - f - kp * (1.0 - 0.5 * nf * r * r * s2 / a0) * r * s2
+    };
     let (mut lo, mut hi) = (r0, 2.0 * r0);
     assert!(g(lo) < 0.0 && g(hi) > 0.0);
     for _ in 0..200 {
@@ -150,7 +203,10 @@ fn inflated_polygon_matches_analytic_equilibrium() {
     let r_exact = inflated_radius(n, 10.0, 0.01, 1.0 / 3.0, f);
     let area_dev = diagnostics::area(m.positions()) / m.mesh().rest_area() - 1.0;
     eprintln!("inflated: R = {r_num:.10} vs analytic {r_exact:.10}; area deviation {area_dev:e}");
-    assert!((r_num - r_exact).abs() < 1e-9 * r_exact, "equilibrium radius {r_num} vs analytic {r_exact} (1e-9)");
+    assert!(
+        (r_num - r_exact).abs() < 1e-9 * r_exact,
+        "equilibrium radius {r_num} vs analytic {r_exact} (1e-9)"
+    );
 }
 
 #[test]
@@ -172,8 +228,21 @@ fn pulled_cell_keeps_its_area_within_the_laplace_estimate() {
     let d = m.diagnostics();
     let speed = m.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max);
     let tol = load / (4.0 * 1.0 / 3.0);
-    eprintln!("pulled: D = {:.5}, delta p = {:.5e}, worst |dA/A0| = {worst:e} (tol {tol:e}), max speed {speed:e}", d.taylor_deformation, d.stretch_ratio);
-    assert!(d.taylor_deformation > 0.02, "the load must deform the cell (D = {})", d.taylor_deformation);
-    assert!(speed < 1e-7, "steady state reached (max vertex speed {speed:e})");
-    assert!(worst < tol, "area deviation {worst:e} while deformed exceeds F/(R k_a p_ref) = {tol:e}");
+    eprintln!(
+        "pulled: D = {:.5}, delta p = {:.5e}, worst |dA/A0| = {worst:e} (tol {tol:e}), max speed {speed:e}",
+        d.taylor_deformation, d.stretch_ratio
+    );
+    assert!(
+        d.taylor_deformation > 0.02,
+        "the load must deform the cell (D = {})",
+        d.taylor_deformation
+    );
+    assert!(
+        speed < 1e-7,
+        "steady state reached (max vertex speed {speed:e})"
+    );
+    assert!(
+        worst < tol,
+        "area deviation {worst:e} while deformed exceeds F/(R k_a p_ref) = {tol:e}"
+    );
 }

@@ -9,7 +9,9 @@
 mod common;
 
 use common::*;
-use membrane::{IntegratorParams, Membrane, MembraneError, Mesh, Pt2, StabilityPolicy, Stretching, Vec2};
+use membrane::{
+    IntegratorParams, Membrane, MembraneError, Mesh, Pt2, StabilityPolicy, Stretching, Vec2,
+};
 
 const N: usize = 64;
 const K_S: f64 = 0.05;
@@ -18,10 +20,21 @@ fn ring(s_target: f64, policy: StabilityPolicy) -> Result<Membrane, MembraneErro
     let mesh = Mesh::from_reference(ngon(N, 10.0, 0.0)).unwrap();
     // S = 4 k_s Δt² / (4 m_v) = k_s / m_v, m_v = ρ A₀ / n  ⇒  ρ = k_s n / (S A₀).
     let density = K_S * N as f64 / (s_target * mesh.rest_area());
-    let mut m = Membrane::new(mesh, density, IntegratorParams { policy, ..Default::default() })?;
+    let mut m = Membrane::new(
+        mesh,
+        density,
+        IntegratorParams {
+            policy,
+            ..Default::default()
+        },
+    )?;
     m.add_model(Stretching::new(K_S).unwrap())?;
     let mut g = Lcg(2024);
-    let x: Vec<Pt2> = m.positions().iter().map(|p| p + Vec2::new(g.sym(), g.sym()) * 1e-3).collect();
+    let x: Vec<Pt2> = m
+        .positions()
+        .iter()
+        .map(|p| p + Vec2::new(g.sym(), g.sym()) * 1e-3)
+        .collect();
     m.set_positions(&x)?;
     Ok(m)
 }
@@ -45,11 +58,20 @@ fn run(m: &mut Membrane, steps: usize) -> Result<(f64, f64, f64), MembraneError>
 fn just_inside_the_limit_is_accepted_and_decays() {
     let mut m = ring(0.95, StabilityPolicy::Reject).expect("S = 0.95 < 1 must be accepted");
     let s = m.stability().stability_number;
-    assert!((s - 0.95).abs() < 1e-12, "stability number {s} vs 0.95 (k_s/m_v)");
+    assert!(
+        (s - 0.95).abs() < 1e-12,
+        "stability number {s} vs 0.95 (k_s/m_v)"
+    );
     let (e0, e1, rise) = run(&mut m, 600).unwrap();
     eprintln!("S = 0.95: E {e0:e} -> {e1:e} after 600 steps, worst one-step rise {rise:e}");
-    assert!(e1 < 0.05 * e0, "S = 0.95: energy {e0:e} -> {e1:e} should fall below 5% in 600 steps");
-    assert!(rise <= 1e-9, "S = 0.95: energy must not increase (stable gradient flow), worst rise {rise:e}");
+    assert!(
+        e1 < 0.05 * e0,
+        "S = 0.95: energy {e0:e} -> {e1:e} should fall below 5% in 600 steps"
+    );
+    assert!(
+        rise <= 1e-9,
+        "S = 0.95: energy must not increase (stable gradient flow), worst rise {rise:e}"
+    );
 }
 
 #[test]
@@ -71,7 +93,10 @@ fn just_beyond_the_limit_is_rejected_and_would_blow_up() {
     }
     eprintln!("S = 1.05 (forced): energy every 25 steps {trace:?}");
     let growth = trace[3] / trace[0];
-    assert!(growth > 1e4, "S = 1.05 forced: energy grows by {growth:e} in 75 steps, expected > 1e4 (unstable)");
+    assert!(
+        growth > 1e4,
+        "S = 1.05 forced: energy grows by {growth:e} in 75 steps, expected > 1e4 (unstable)"
+    );
     // Linear theory: the alternating mode's amplitude factor is 2 S λ_max/λ_bound − 1 with
     // λ_max ≥ 4 k_s cos²(π/n) (Rayleigh quotient of the tangential alternating mode), i.e. ≈ 1.0949 per step.
     let predicted = 2.0 * 1.05 * (std::f64::consts::PI / N as f64).cos().powi(2) - 1.0;
@@ -90,10 +115,16 @@ fn auto_substepping_stabilises_the_rejected_configuration() {
     assert_eq!(m.stability().substeps, 3, "ceil(1.05 / 0.5) = 3 sub-steps");
     assert!((m.stability().stability_number - 0.35).abs() < 1e-12);
     let (e0, e1, rise) = run(&mut m, 600).unwrap();
-    assert!(e1 < 0.05 * e0 && rise <= 1e-9, "auto sub-stepped: energy {e0:e} -> {e1:e}, worst rise {rise:e}");
+    assert!(
+        e1 < 0.05 * e0 && rise <= 1e-9,
+        "auto sub-stepped: energy {e0:e} -> {e1:e}, worst rise {rise:e}"
+    );
     assert!(matches!(
         ring(40.0, StabilityPolicy::AutoSubstep { max_substeps: 16 }),
-        Err(MembraneError::TooManySubsteps { required: 80, max: 16 })
+        Err(MembraneError::TooManySubsteps {
+            required: 80,
+            max: 16
+        })
     ));
 }
 
@@ -109,8 +140,16 @@ fn a_diverging_run_ends_in_a_typed_error_not_nan() {
         }
     }
     let (step, e) = outcome.expect("S = 3 must diverge within 5000 steps");
-    assert!(matches!(e, MembraneError::NonFiniteState { .. }), "divergence reported as NonFiniteState, got {e:?}");
-    assert!(m.positions().iter().all(|p| p.x.is_finite() && p.y.is_finite()), "state restored to the last finite one");
+    assert!(
+        matches!(e, MembraneError::NonFiniteState { .. }),
+        "divergence reported as NonFiniteState, got {e:?}"
+    );
+    assert!(
+        m.positions()
+            .iter()
+            .all(|p| p.x.is_finite() && p.y.is_finite()),
+        "state restored to the last finite one"
+    );
     eprintln!("S = 3 diverged at step {step}: {e}");
 }
 
@@ -119,10 +158,22 @@ fn sub_steps_do_not_change_a_stable_trajectory_much() {
     // Same law, finer time integration: the trajectories with 1 and 4 sub-steps agree to first order in δt.
     let mut a = ring(0.2, StabilityPolicy::Reject).unwrap();
     let mut b = ring(0.2, StabilityPolicy::Reject).unwrap();
-    b.set_integrator(IntegratorParams { substeps: 4, ..Default::default() }).unwrap();
+    b.set_integrator(IntegratorParams {
+        substeps: 4,
+        ..Default::default()
+    })
+    .unwrap();
     let (_, ea, _) = run(&mut a, 5).unwrap();
     let (e0, eb, _) = run(&mut b, 5).unwrap();
     assert!(eb < e0 && ea < e0, "both decay");
-    let d = a.positions().iter().zip(b.positions()).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
-    assert!(d < 1e-3, "1 vs 4 sub-steps: max position difference {d:e} (perturbation amplitude 1e-3)");
+    let d = a
+        .positions()
+        .iter()
+        .zip(b.positions())
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max);
+    assert!(
+        d < 1e-3,
+        "1 vs 4 sub-steps: max position difference {d:e} (perturbation amplitude 1e-3)"
+    );
 }

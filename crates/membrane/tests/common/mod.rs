@@ -30,7 +30,11 @@ pub fn forces(model: &dyn ForceModel, mesh: &Mesh, x: &[Pt2]) -> Vec<Vec2> {
 
 /// Largest |a_i − b_i| and largest |a_i|.
 pub fn max_diff(a: &[Vec2], b: &[Vec2]) -> (f64, f64) {
-    let d = a.iter().zip(b).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
+    let d = a
+        .iter()
+        .zip(b)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max);
     let m = a.iter().map(|p| p.norm()).fold(0.0, f64::max);
     (d, m)
 }
@@ -53,13 +57,17 @@ pub fn net(x: &[Pt2], f: &[Vec2]) -> (Vec2, f64, f64) {
 /// Applies the rigid motion x ↦ R(phi) x + t.
 pub fn rigid(x: &[Pt2], phi: f64, t: Vec2) -> Vec<Pt2> {
     let (s, c) = phi.sin_cos();
-    x.iter().map(|p| Pt2::new(c * p.x - s * p.y + t.x, s * p.x + c * p.y + t.y)).collect()
+    x.iter()
+        .map(|p| Pt2::new(c * p.x - s * p.y + t.x, s * p.x + c * p.y + t.y))
+        .collect()
 }
 
 /// Rotates vectors by phi.
 pub fn rotate(v: &[Vec2], phi: f64) -> Vec<Vec2> {
     let (s, c) = phi.sin_cos();
-    v.iter().map(|p| Vec2::new(c * p.x - s * p.y, s * p.x + c * p.y)).collect()
+    v.iter()
+        .map(|p| Vec2::new(c * p.x - s * p.y, s * p.x + c * p.y))
+        .collect()
 }
 
 /// Small deterministic generator (64-bit LCG, Knuth's MMIX constants) for test perturbations.
@@ -67,7 +75,10 @@ pub struct Lcg(pub u64);
 impl Lcg {
     /// Uniform in [−1, 1).
     pub fn sym(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 }
