@@ -1,0 +1,1011 @@
+//! Scene configuration in physical units: [`SceneConfig`] and its sections.
+//!
+//! Configs are TOML. Physical quantities are `phys_*` fields in SI with the unit in their doc; dimensionless
+//! groups (capillary number, σ̃, ratios) are unprefixed. Unknown keys are rejected (`deny_unknown_fields`), every
+//! section has the seed's defaults (physics.md §1.1) where the seed states a value and a documented
+//! `[assumption]` where it does not (physics.md §10). [`SceneConfig::validate`] checks ranges and geometry and
+//! names the offending field, its value and the accepted range.
+//!
+//! Coordinates: the channel spans `0 ≤ x ≤ L = length_ratio·H`, `0 ≤ y ≤ H`; the lower (south) wall is `y = 0`,
+//! the inlet is `x = 0`.
+//!
+//! ```
+//! use capillary_cases::config::SceneConfig;
+//! let cfg = SceneConfig::from_toml_str(capillary_cases::DEFAULT_SCENE_TOML, "<embedded>").unwrap();
+//! assert_eq!(cfg.name, "cell_over_soft_particle");
+//! cfg.validate().unwrap();
+//! ```
+
+use crate::error::CasesError;
+use lbm_core::units::{LatticeChoice, PhysicalScales, UnitConverter};
+use serde::{Deserialize, Serialize};
+
+/// Which registered scene builds the run (see [`crate::scenes::SCENES`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SceneKind {
+    /// Plain Poiseuille channel, no bodies (no IBM).
+    ChannelPoiseuille,
+    /// One cell in the channel, no particle (the seed's "Cell Alone" baseline).
+    CellAlone,
+    /// One particle on the lower wall, no cell (the seed's "Particle Alone" baseline).
+    ParticleAlone,
+    /// A cell released upstream of a particle on the lower wall.
+    CellOverParticle,
+}
+
+impl SceneKind {
+    /// Registry name (snake case, as in TOML).
+    pub fn name(self) -> &'static str {
+        match self {
+            SceneKind::ChannelPoiseuille => "channel_poiseuille",
+            SceneKind::CellAlone => "cell_alone",
+            SceneKind::ParticleAlone => "particle_alone",
+            SceneKind::CellOverParticle => "cell_over_particle",
+        }
+    }
+    fn needs_cell(self) -> bool {
+        matches!(self, SceneKind::CellAlone | SceneKind::CellOverParticle)
+    }
+    fn needs_particle(self) -> bool {
+        matches!(self, SceneKind::ParticleAlone | SceneKind::CellOverParticle)
+    }
+}
+
+/// Channel and fluid (physics.md §1.1) \[seed\].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ChannelConfig {
+    /// Channel width `H` \[m\]; seed 7.5·10⁻⁶.
+    pub phys_height: f64,
+    /// Channel length over width `L/H` \[–\]; seed 10.
+    pub length_ratio: f64,
+    /// Kinematic viscosity `ν` \[m²/s\]; seed 1.2·10⁻⁶.
+    pub phys_nu: f64,
+    /// Fluid density `ρ` \[kg/m³\]; seed 10³.
+    pub phys_rho: f64,
+    /// Centre-line velocity of the parabolic inlet profile `u_max` \[m/s\]; seed 1.6·10⁻³.
+    pub phys_u_max: f64,
+}
+
+impl Default for ChannelConfig {
+    fn default() -> Self {
+        Self {
+            phys_height: 7.5e-6,
+            length_ratio: 10.0,
+            phys_nu: 1.2e-6,
+            phys_rho: 1.0e3,
+            phys_u_max: 1.6e-3,
+        }
+    }
+}
+
+impl ChannelConfig {
+    /// Physical scales for the unit converter.
+    pub fn scales(&self) -> PhysicalScales {
+        PhysicalScales {
+            phys_length: self.phys_height,
+            phys_nu: self.phys_nu,
+            phys_u_max: self.phys_u_max,
+            phys_rho: self.phys_rho,
+        }
+    }
+    /// Channel length `L` \[m\].
+    pub fn phys_length(&self) -> f64 {
+        self.length_ratio * self.phys_height
+    }
+}
+
+/// Lattice resolution and relaxation (physics.md §2, the missing Table 1) \[assumption\].
+///
+/// Give either `tau` alone (simulated Re = physical Re = 10⁻²: millions of steps, physics.md §2.1), or
+/// `simulated_re` together with exactly one of `tau` or `u_max_lattice`. The conversion keeps `Ca`, the bond
+/// stiffness relative to the viscous scale and rates × `H/u_max` fixed (see [`lbm_core::units`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LatticeConfig {
+    /// Lattice spacings across the channel `N_H = H/Δx` \[–\]; accepted 8–1000. Default 30 \[assumption:
+    /// affordable on 2 cores; the study's N_L,0 = 60 suggests N_H ≈ 225–450, physics.md §2.2\].
+    pub n_h: usize,
+    /// BGK relaxation time `τ` \[lattice steps\], > 0.5. Default 1.0.
+    pub tau: Option<f64>,
+    /// Simulated Reynolds number `u_max H/ν_sim` \[–\]. Default 0.1 \[assumption: 10× the seed's 10⁻² to make the
+    /// run affordable; inertia stays negligible for Re ≪ 1\]. `None` runs at the physical Re.
+    pub simulated_re: Option<f64>,
+    /// Lattice centre-line velocity `u_max,lu` \[Δx/Δt\] (alternative to `tau` when `simulated_re` is given).
+    pub u_max_lattice: Option<f64>,
+    /// Upper bound on the lattice Mach number `√3 u_max,lu` \[–\]; default 0.1, accepted (0, 0.3].
+    pub mach_limit: f64,
+}
+
+impl Default for LatticeConfig {
+    fn default() -> Self {
+        Self {
+            n_h: 30,
+            tau: Some(1.0),
+            simulated_re: Some(0.1),
+            u_max_lattice: None,
+            mach_limit: 0.1,
+        }
+    }
+}
+
+impl LatticeConfig {
+    /// The lattice choice these fields select.
+    ///
+    /// # Errors
+    /// [`CasesError::Inconsistent`] for a combination other than `tau`, `tau + simulated_re`,
+    /// `u_max_lattice + simulated_re`.
+    pub fn choice(&self) -> Result<LatticeChoice, CasesError> {
+        match (self.tau, self.simulated_re, self.u_max_lattice) {
+            (Some(tau), None, None) => Ok(LatticeChoice::Tau { tau }),
+            (Some(tau), Some(reynolds), None) => Ok(LatticeChoice::TauAndReynolds { tau, reynolds }),
+            (None, Some(reynolds), Some(u_max)) => Ok(LatticeChoice::VelocityAndReynolds { u_max, reynolds }),
+            _ => Err(CasesError::Inconsistent(
+                "lattice: give `tau` alone, `tau` + `simulated_re`, or `u_max_lattice` + `simulated_re`".into(),
+            )),
+        }
+    }
+}
+
+/// Time span, sampling and seeds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunConfig {
+    /// End time in advective units `t u_max/H` \[–\]; default 5 (the seed's figures).
+    pub t_end: f64,
+    /// Sampling interval of the time series in `t u_max/H` \[–\]; default 0.02.
+    pub sample_every: f64,
+    /// Interval of VTK snapshots in `t u_max/H` \[–\]; default 0.5; 0 disables VTK output.
+    pub vtk_every: f64,
+    /// Interval of checkpoints in `t u_max/H` \[–\]; default 1; 0 disables checkpoints.
+    pub checkpoint_every: f64,
+    /// Seed of the bond-kinetics random stream \[–\].
+    pub seed: u64,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        Self {
+            t_end: 5.0,
+            sample_every: 0.02,
+            vtk_every: 0.5,
+            checkpoint_every: 1.0,
+            seed: 42,
+        }
+    }
+}
+
+/// Cell shape (physics.md §1.1, §8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CellShape {
+    /// Circle of diameter `phys_diameter`.
+    Circular,
+    /// Evans–Fung biconcave contour with half-width `phys_diameter/2` (physics.md §8.1).
+    Biconcave,
+    /// Circular cell pre-relaxed in the same flow (a bullet), cached.
+    Bullet,
+    /// Biconcave cell pre-relaxed in the same flow (a parachute), cached.
+    Parachute,
+}
+
+/// Deformable cell (physics.md §1.1, §6.1–6.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CellConfig {
+    /// Shape; default circular.
+    pub shape: CellShape,
+    /// Diameter (biconcave: full width) \[m\]; seed 7·10⁻⁶.
+    pub phys_diameter: f64,
+    /// Initial centroid `(x, y)` \[m\]; seed (5.0, 3.75)·10⁻⁶.
+    pub phys_center: [f64; 2],
+    /// Capillary number `Ca = ρ ν u_max / k_s` \[–\]; seed 10⁻³, accepted (0, 1].
+    pub ca: f64,
+    /// Bending over stretching modulus `k_b/(k_s D²)` \[–\]; seed 0 (no bending).
+    pub bending_ratio: f64,
+    /// Area-penalty coefficient `k_a` \[–\] (physics.md §6.1); seed 1.
+    pub area_penalty: f64,
+    /// Body over fluid density \[–\]; seed 1 (neutrally buoyant).
+    pub density_ratio: f64,
+    /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 1 \[assumption\].
+    pub marker_spacing: f64,
+    /// Relaxation time in `t u_max/H` for the bullet/parachute pre-run \[–\]; default 2 \[assumption\].
+    pub relax_time: f64,
+}
+
+impl Default for CellConfig {
+    fn default() -> Self {
+        Self {
+            shape: CellShape::Circular,
+            phys_diameter: 7.0e-6,
+            phys_center: [5.0e-6, 3.75e-6],
+            ca: 1.0e-3,
+            bending_ratio: 0.0,
+            area_penalty: 1.0,
+            density_ratio: 1.0,
+            marker_spacing: 1.0,
+            relax_time: 2.0,
+        }
+    }
+}
+
+/// Particle outline (physics.md §1.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ParticleShape {
+    /// Rectangle of base `b` and height `h = aspect_ratio·b`.
+    Rectangle,
+    /// Circle of diameter `d = h = aspect_ratio·b` (same blockage as the rectangle).
+    Circle,
+}
+
+/// How the particle moves (physics.md §6.3, §7.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ParticleMechanics {
+    /// Immobile rigid body on the wall (σ = ∞, Ca = 0): no bond kinetics, `N_L ≡ 1` \[assumption, §7.2\].
+    Fixed,
+    /// Free rigid body (Ca = 0) with stochastic bonds.
+    Rigid,
+    /// Deformable membrane particle (Ca = `ca`) with stochastic bonds.
+    Soft,
+}
+
+/// Drug-carrier particle on the lower wall (physics.md §1.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ParticleConfig {
+    /// Outline; default rectangle.
+    pub shape: ParticleShape,
+    /// Mechanics; default soft.
+    pub mechanics: ParticleMechanics,
+    /// Base length `b` \[m\]; seed 2·10⁻⁶.
+    pub phys_base: f64,
+    /// Aspect ratio `h/b` \[–\]; seed 0.25, 0.5, 0.75, 1; accepted (0, 2].
+    pub aspect_ratio: f64,
+    /// Centroid abscissa `x_P0` \[m\]; seed 12.5·10⁻⁶.
+    pub phys_x: f64,
+    /// Gap between wall and particle bottom `y_P0` \[m\]; seed 12.5·10⁻⁹ \[assumption: a gap, §1.3.6\].
+    pub phys_gap: f64,
+    /// Particle over fluid density \[–\]; seed 1.1.
+    pub density_ratio: f64,
+    /// Capillary number of a soft particle \[–\]; seed 10⁻³ (ignored unless `mechanics = "soft"`).
+    pub ca: f64,
+    /// Bending over stretching modulus `k_b/(k_s b²)` of a soft particle \[–\]; default 0.01 \[assumption,
+    /// physics.md §10.5\].
+    pub bending_ratio: f64,
+    /// Area-penalty coefficient `k_a` of a soft particle \[–\]; default 1.
+    pub area_penalty: f64,
+    /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 1 \[assumption\].
+    pub marker_spacing: f64,
+}
+
+impl Default for ParticleConfig {
+    fn default() -> Self {
+        Self {
+            shape: ParticleShape::Rectangle,
+            mechanics: ParticleMechanics::Soft,
+            phys_base: 2.0e-6,
+            aspect_ratio: 0.25,
+            phys_x: 12.5e-6,
+            phys_gap: 12.5e-9,
+            density_ratio: 1.1,
+            ca: 1.0e-3,
+            bending_ratio: 0.01,
+            area_penalty: 1.0,
+            marker_spacing: 1.0,
+        }
+    }
+}
+
+impl ParticleConfig {
+    /// Particle height `h = aspect_ratio·b` \[m\] (circle: diameter).
+    pub fn phys_height(&self) -> f64 {
+        self.aspect_ratio * self.phys_base
+    }
+    /// Horizontal half-extent \[m\]: `b/2` (rectangle) or `h/2` (circle).
+    pub fn phys_half_width(&self) -> f64 {
+        match self.shape {
+            ParticleShape::Rectangle => 0.5 * self.phys_base,
+            ParticleShape::Circle => 0.5 * self.phys_height(),
+        }
+    }
+    /// Centroid `(x, y)` \[m\]: `y = gap + h/2`.
+    pub fn phys_center(&self) -> [f64; 2] {
+        [self.phys_x, self.phys_gap + 0.5 * self.phys_height()]
+    }
+}
+
+/// Bond-rate law (physics.md §7.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RateLawKind {
+    /// Dembo et al. 1988 spring model (default).
+    Dembo,
+    /// Bell 1978 (reactive compliance from `sigma_ts_ratio` is unused; `phys_gamma` used).
+    Bell,
+}
+
+/// Wall–particle bonds (physics.md §6.4, §7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AdhesionConfig {
+    /// Fraction of particle base elements carrying a ligand `ρ_L` \[–\]; seed 0.5, accepted (0, 1].
+    pub ligand_density: f64,
+    /// Reference bond count `N_L,0` \[–\]; seed 60 (N_L is reported as bonds/N_L,0).
+    pub n_bonds_ref: f64,
+    /// Bond stiffness `σ̃ = σ H/(ρ ν²)` \[–\] (physical ν); seed 1 ⇔ 1.92·10⁻⁴ N/m.
+    pub sigma_tilde: f64,
+    /// Bonds form only for gaps below `y_cr` \[m\]; seed 25·10⁻⁹.
+    pub phys_y_cr: f64,
+    /// Bond rest length `λ = y_cr,eq` \[m\]; seed 12.5·10⁻⁹.
+    pub phys_rest_length: f64,
+    /// Affinity `k_f0/k_r0` \[–\]; seed 8.5·10³.
+    pub kf_over_kr0: f64,
+    /// Unstressed rupture rate `k_r0` \[1/s\]; default 10 \[assumption, physics.md §10.1: absolute value unknown\].
+    pub phys_k_r0: f64,
+    /// Transition-state stiffness over bond stiffness `σ_ts/σ` \[–\]; default 0.5 (slip bond) \[assumption\].
+    pub sigma_ts_ratio: f64,
+    /// Thermal energy `k_B T` \[J\]; default 4.28·10⁻²¹ (310 K) \[assumption\].
+    pub phys_kbt: f64,
+    /// Rate law; default Dembo.
+    pub rate_law: RateLawKind,
+    /// Bell reactive compliance `γ` \[m\]; default 0.5·10⁻⁹ \[assumption\] (Bell only).
+    pub phys_gamma: f64,
+}
+
+impl Default for AdhesionConfig {
+    fn default() -> Self {
+        Self {
+            ligand_density: 0.5,
+            n_bonds_ref: 60.0,
+            sigma_tilde: 1.0,
+            phys_y_cr: 25e-9,
+            phys_rest_length: 12.5e-9,
+            kf_over_kr0: 8.5e3,
+            phys_k_r0: 10.0,
+            sigma_ts_ratio: 0.5,
+            phys_kbt: 4.28e-21,
+            rate_law: RateLawKind::Dembo,
+            phys_gamma: 0.5e-9,
+        }
+    }
+}
+
+/// MLS kernel choice (physics.md §5.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WeightKind {
+    /// exp[−(r/0.3)²], support 1.5Δx (default).
+    Exponential,
+    /// Cubic spline, support 1.6Δx.
+    CubicSpline,
+}
+
+/// Immersed-boundary options (physics.md §5, §10.3–10.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct IbmConfig {
+    /// MLS weight; default exponential.
+    pub weight: WeightKind,
+    /// Normal-probe distance for loads over `Δx` \[–\]; seed 1.2.
+    pub probe_distance: f64,
+}
+
+impl Default for IbmConfig {
+    fn default() -> Self {
+        Self {
+            weight: WeightKind::Exponential,
+            probe_distance: 1.2,
+        }
+    }
+}
+
+/// Body–body and body–wall repulsion (physics.md §6.1) \[assumption on the cut-off\].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContactConfig {
+    /// Repulsion acts below this vertex distance, over `Δx` \[–\]; default 1.5, accepted (0, 5].
+    pub repulsion_range: f64,
+    /// Prefactor of `√(Δx/d⁵)` in lattice units \[–\]; seed 10⁻⁴/(8√2).
+    pub repulsion_strength: f64,
+}
+
+impl Default for ContactConfig {
+    fn default() -> Self {
+        Self {
+            repulsion_range: 1.5,
+            repulsion_strength: 1e-4 / (8.0 * std::f64::consts::SQRT_2),
+        }
+    }
+}
+
+/// Which files a run writes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OutputConfig {
+    /// Write PNG figures at the end of the run.
+    pub png: bool,
+    /// Write VTK snapshots (`run.vtk_every`) and the `.pvd` collection.
+    pub vtk: bool,
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        Self {
+            png: true,
+            vtk: true,
+        }
+    }
+}
+
+/// A complete scene configuration (physical units).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneConfig {
+    /// Case name, used for the output directory `out/<name>/`; `[A-Za-z0-9_.-]+`.
+    pub name: String,
+    /// Registered scene that builds the run.
+    pub scene: SceneKind,
+    /// Channel and fluid.
+    #[serde(default)]
+    pub channel: ChannelConfig,
+    /// Lattice resolution and relaxation.
+    #[serde(default)]
+    pub lattice: LatticeConfig,
+    /// Time span and sampling.
+    #[serde(default)]
+    pub run: RunConfig,
+    /// The cell, if the scene has one.
+    #[serde(default)]
+    pub cell: Option<CellConfig>,
+    /// The particle, if the scene has one.
+    #[serde(default)]
+    pub particle: Option<ParticleConfig>,
+    /// Bonds (used by rigid and soft particles; defaults apply if omitted).
+    #[serde(default)]
+    pub adhesion: Option<AdhesionConfig>,
+    /// Immersed-boundary options.
+    #[serde(default)]
+    pub ibm: IbmConfig,
+    /// Repulsion options.
+    #[serde(default)]
+    pub contact: ContactConfig,
+    /// Output switches.
+    #[serde(default)]
+    pub output: OutputConfig,
+}
+
+/// Bound on spring–mass stability numbers `S = λ Δt²/(4 m)` (λ a stiffness bound, m the mass it acts on): the
+/// explicit vertex update is stable for `S < 1` (membrane crate, `membrane::integrator::STABILITY_LIMIT`).
+pub const MEMBRANE_STABILITY_LIMIT: f64 = 1.0;
+
+/// Upper bound on `k Δt` for the per-step bond probabilities `1 − exp(−k Δt)` \[assumption: keeps at most one
+/// event per site and step meaningful\].
+pub const KINETIC_STEP_LIMIT: f64 = 0.5;
+
+fn check(field: &str, value: f64, ok: bool, accepted: &str) -> Result<(), CasesError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(CasesError::range(field, value, accepted))
+    }
+}
+
+fn check_pos(field: &str, value: f64) -> Result<(), CasesError> {
+    check(field, value, value > 0.0, "must be finite and > 0")
+}
+
+impl SceneConfig {
+    /// Parses TOML text; `origin` names the source in error messages.
+    ///
+    /// # Errors
+    /// [`CasesError::Parse`] for syntax errors, unknown keys or wrong types (the message names the key).
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, CasesError> {
+        toml::from_str(text).map_err(|e| CasesError::Parse {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Reads and parses a TOML file (no validation; call [`SceneConfig::validate`]).
+    ///
+    /// # Errors
+    /// [`CasesError::Io`] or [`CasesError::Parse`].
+    pub fn from_toml_file(path: &std::path::Path) -> Result<Self, CasesError> {
+        let text = std::fs::read_to_string(path).map_err(|e| CasesError::io(path, e))?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Serialises to TOML.
+    ///
+    /// # Errors
+    /// [`CasesError::Output`] if serialisation fails (it does not for valid configs).
+    pub fn to_toml_string(&self) -> Result<String, CasesError> {
+        toml::to_string_pretty(self).map_err(|e| CasesError::Output {
+            what: "config TOML".into(),
+            message: e.to_string(),
+        })
+    }
+
+    /// The unit converter for this configuration.
+    ///
+    /// # Errors
+    /// [`CasesError::Units`] (τ ≤ ½, Ma above `lattice.mach_limit`, non-positive scales) or
+    /// [`CasesError::Inconsistent`] for an invalid lattice combination.
+    pub fn converter(&self) -> Result<UnitConverter, CasesError> {
+        let choice = self.lattice.choice()?;
+        Ok(UnitConverter::with_mach_limit(
+            self.channel.scales(),
+            self.lattice.n_h,
+            choice,
+            self.lattice.mach_limit,
+        )?)
+    }
+
+    /// Adhesion parameters in use (the configured ones or the defaults).
+    pub fn adhesion_or_default(&self) -> AdhesionConfig {
+        self.adhesion.clone().unwrap_or_default()
+    }
+
+    /// Whether the particle (if any) carries stochastic bonds.
+    pub fn has_bonds(&self) -> bool {
+        self.particle
+            .as_ref()
+            .is_some_and(|p| p.mechanics != ParticleMechanics::Fixed)
+    }
+
+    /// Checks every range and the geometry; returns the converter on success.
+    ///
+    /// # Errors
+    /// [`CasesError::OutOfRange`] naming the field, value and accepted range, [`CasesError::Inconsistent`] for
+    /// contradictory sections (cell wider than the channel, particle overlapping the wall or the cell, sections
+    /// missing for the scene kind), [`CasesError::Units`] for τ/Mach limits.
+    pub fn validate(&self) -> Result<UnitConverter, CasesError> {
+        if self.name.is_empty()
+            || !self
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
+        {
+            return Err(CasesError::range(
+                "name",
+                format!("{:?}", self.name),
+                "non-empty, characters [A-Za-z0-9_.-] only (it names the output directory)",
+            ));
+        }
+        let ch = &self.channel;
+        check(
+            "channel.phys_height",
+            ch.phys_height,
+            ch.phys_height > 0.0 && ch.phys_height < 1e-2,
+            "in (0, 1e-2) m",
+        )?;
+        check(
+            "channel.length_ratio",
+            ch.length_ratio,
+            (1.0..=100.0).contains(&ch.length_ratio),
+            "in [1, 100]",
+        )?;
+        check_pos("channel.phys_nu", ch.phys_nu)?;
+        check_pos("channel.phys_rho", ch.phys_rho)?;
+        check_pos("channel.phys_u_max", ch.phys_u_max)?;
+        let lat = &self.lattice;
+        if !(8..=1000).contains(&lat.n_h) {
+            return Err(CasesError::range(
+                "lattice.n_h",
+                lat.n_h,
+                "an integer in [8, 1000]",
+            ));
+        }
+        check(
+            "lattice.mach_limit",
+            lat.mach_limit,
+            lat.mach_limit > 0.0 && lat.mach_limit <= 0.3,
+            "in (0, 0.3]",
+        )?;
+        if let Some(tau) = lat.tau {
+            check("lattice.tau", tau, tau > 0.5 && tau <= 20.0, "in (0.5, 20]")?;
+        }
+        if let Some(re) = lat.simulated_re {
+            check(
+                "lattice.simulated_re",
+                re,
+                re > 0.0 && re <= 10.0,
+                "in (0, 10] (creeping to mildly inertial)",
+            )?;
+        }
+        if let Some(u) = lat.u_max_lattice {
+            check(
+                "lattice.u_max_lattice",
+                u,
+                u > 0.0 && u < 0.2,
+                "in (0, 0.2)",
+            )?;
+        }
+        let conv = self.converter()?;
+        let tau = conv.tau();
+        check(
+            "lattice.tau (derived)",
+            tau,
+            tau > 0.5 && tau <= 20.0,
+            "in (0.5, 20]; adjust simulated_re or u_max_lattice",
+        )?;
+        let r = &self.run;
+        check(
+            "run.t_end",
+            r.t_end,
+            r.t_end > 0.0 && r.t_end <= 1e3,
+            "in (0, 1000] (units of H/u_max)",
+        )?;
+        check(
+            "run.sample_every",
+            r.sample_every,
+            r.sample_every > 0.0 && r.sample_every <= r.t_end,
+            "in (0, run.t_end]",
+        )?;
+        check(
+            "run.vtk_every",
+            r.vtk_every,
+            r.vtk_every >= 0.0,
+            ">= 0 (0 disables)",
+        )?;
+        check(
+            "run.checkpoint_every",
+            r.checkpoint_every,
+            r.checkpoint_every >= 0.0,
+            ">= 0 (0 disables)",
+        )?;
+        let steps = conv.steps_for_convective_time(r.t_end);
+        if steps > 1e9 {
+            return Err(CasesError::range(
+                "run.t_end",
+                r.t_end,
+                format!(
+                    "needs {steps:.3e} lattice steps (> 1e9); lower lattice.n_h or raise lattice.simulated_re"
+                ),
+            ));
+        }
+        check(
+            "ibm.probe_distance",
+            self.ibm.probe_distance,
+            self.ibm.probe_distance > 0.0 && self.ibm.probe_distance <= 5.0,
+            "in (0, 5] lattice spacings",
+        )?;
+        let c = &self.contact;
+        check(
+            "contact.repulsion_range",
+            c.repulsion_range,
+            c.repulsion_range > 0.0 && c.repulsion_range <= 5.0,
+            "in (0, 5] lattice spacings",
+        )?;
+        check(
+            "contact.repulsion_strength",
+            c.repulsion_strength,
+            c.repulsion_strength >= 0.0,
+            ">= 0",
+        )?;
+
+        // sections required by the scene kind
+        let kind = self.scene;
+        match (kind.needs_cell(), self.cell.is_some()) {
+            (true, false) => {
+                return Err(CasesError::Inconsistent(format!(
+                    "scene `{}` needs a [cell] section",
+                    kind.name()
+                )));
+            }
+            (false, true) => {
+                return Err(CasesError::Inconsistent(format!(
+                    "scene `{}` has no cell: remove the [cell] section",
+                    kind.name()
+                )));
+            }
+            _ => {}
+        }
+        match (kind.needs_particle(), self.particle.is_some()) {
+            (true, false) => {
+                return Err(CasesError::Inconsistent(format!(
+                    "scene `{}` needs a [particle] section",
+                    kind.name()
+                )));
+            }
+            (false, true) => {
+                return Err(CasesError::Inconsistent(format!(
+                    "scene `{}` has no particle: remove the [particle] section",
+                    kind.name()
+                )));
+            }
+            _ => {}
+        }
+        // [adhesion] with a fixed particle is ignored (σ = ∞: no kinetics, physics.md §7.2), so that sweeps can
+        // vary `particle.mechanics` over a base with bonds; without any particle it is an error.
+        if self.adhesion.is_some() && self.particle.is_none() {
+            return Err(CasesError::Inconsistent(
+                "[adhesion] given but the scene has no particle".into(),
+            ));
+        }
+        let h = ch.phys_height;
+        let len = ch.phys_length();
+        let dx = conv.dx();
+        if let Some(cell) = &self.cell {
+            self.validate_cell(cell, h, len, dx)?;
+        }
+        if let Some(p) = &self.particle {
+            self.validate_particle(p, h, len, dx)?;
+            if self.has_bonds() {
+                self.validate_adhesion(&self.adhesion_or_default(), p, &conv)?;
+            }
+        }
+        if let (Some(cell), Some(p)) = (&self.cell, &self.particle) {
+            // bounding-box test: the cell starts clear of the particle
+            let r = 0.5 * cell.phys_diameter;
+            let [cx, cy] = cell.phys_center;
+            let [px, py] = p.phys_center();
+            let hw = p.phys_half_width();
+            let hh = 0.5 * p.phys_height();
+            let overlap_x = (cx - px).abs() < r + hw + dx;
+            let overlap_y = (cy - py).abs() < r + hh + dx;
+            if overlap_x && overlap_y {
+                return Err(CasesError::Inconsistent(format!(
+                    "cell (centre ({cx:.3e}, {cy:.3e}) m, radius {r:.3e} m) overlaps the particle (centre \
+                     ({px:.3e}, {py:.3e}) m, half-size {hw:.3e} × {hh:.3e} m) within one lattice spacing {dx:.3e} m"
+                )));
+            }
+        }
+        self.validate_stability(&conv)?;
+        Ok(conv)
+    }
+
+    fn validate_cell(
+        &self,
+        cell: &CellConfig,
+        h: f64,
+        len: f64,
+        dx: f64,
+    ) -> Result<(), CasesError> {
+        let d = cell.phys_diameter;
+        check_pos("cell.phys_diameter", d)?;
+        if d >= h {
+            return Err(CasesError::range(
+                "cell.phys_diameter",
+                d,
+                format!("must be smaller than the channel width channel.phys_height = {h:e} m"),
+            ));
+        }
+        if d < 4.0 * dx {
+            return Err(CasesError::range(
+                "cell.phys_diameter",
+                d,
+                format!(
+                    "must span at least 4 lattice spacings (Δx = {dx:.3e} m); raise lattice.n_h"
+                ),
+            ));
+        }
+        let r = 0.5 * d;
+        let [cx, cy] = cell.phys_center;
+        // the cell outline must clear the walls by half a lattice spacing
+        check(
+            "cell.phys_center[1]",
+            cy,
+            cy - r >= 0.5 * dx && cy + r <= h - 0.5 * dx,
+            &format!(
+                "in [{:.4e}, {:.4e}] m so that the cell (radius {r:.3e} m) clears both walls by Δx/2",
+                r + 0.5 * dx,
+                h - r - 0.5 * dx
+            ),
+        )?;
+        check(
+            "cell.phys_center[0]",
+            cx,
+            cx - r >= 2.0 * dx && cx + r <= len - 2.0 * dx,
+            &format!(
+                "in [{:.4e}, {:.4e}] m (inside the channel, 2Δx from inlet and outlet)",
+                r + 2.0 * dx,
+                len - r - 2.0 * dx
+            ),
+        )?;
+        check(
+            "cell.ca",
+            cell.ca,
+            cell.ca > 0.0 && cell.ca <= 1.0,
+            "in (0, 1]",
+        )?;
+        check(
+            "cell.bending_ratio",
+            cell.bending_ratio,
+            cell.bending_ratio >= 0.0 && cell.bending_ratio <= 10.0,
+            "in [0, 10]",
+        )?;
+        check(
+            "cell.area_penalty",
+            cell.area_penalty,
+            cell.area_penalty >= 0.0 && cell.area_penalty <= 100.0,
+            "in [0, 100]",
+        )?;
+        check(
+            "cell.density_ratio",
+            cell.density_ratio,
+            cell.density_ratio > 0.0 && cell.density_ratio <= 100.0,
+            "in (0, 100]",
+        )?;
+        check(
+            "cell.marker_spacing",
+            cell.marker_spacing,
+            (0.25..=2.0).contains(&cell.marker_spacing),
+            "in [0.25, 2] lattice spacings",
+        )?;
+        check(
+            "cell.relax_time",
+            cell.relax_time,
+            cell.relax_time > 0.0 && cell.relax_time <= 100.0,
+            "in (0, 100] (units of H/u_max)",
+        )?;
+        Ok(())
+    }
+
+    fn validate_particle(
+        &self,
+        p: &ParticleConfig,
+        h: f64,
+        len: f64,
+        dx: f64,
+    ) -> Result<(), CasesError> {
+        check_pos("particle.phys_base", p.phys_base)?;
+        check(
+            "particle.aspect_ratio",
+            p.aspect_ratio,
+            p.aspect_ratio > 0.0 && p.aspect_ratio <= 2.0,
+            "in (0, 2]",
+        )?;
+        check(
+            "particle.phys_gap",
+            p.phys_gap,
+            p.phys_gap > 0.0,
+            "must be > 0 m: a particle touching or overlapping the wall (gap <= 0) is not allowed",
+        )?;
+        let ph = p.phys_height();
+        if p.phys_gap + ph >= h - dx {
+            return Err(CasesError::range(
+                "particle.aspect_ratio",
+                p.aspect_ratio,
+                format!(
+                    "particle top at {:.4e} m reaches the upper wall region (channel width {h:e} m minus Δx)",
+                    p.phys_gap + ph
+                ),
+            ));
+        }
+        if ph < 1.5 * dx {
+            return Err(CasesError::range(
+                "particle.aspect_ratio",
+                p.aspect_ratio,
+                format!(
+                    "particle height {ph:.3e} m spans fewer than 1.5 lattice spacings (Δx = {dx:.3e} m); raise lattice.n_h"
+                ),
+            ));
+        }
+        let hw = p.phys_half_width();
+        check(
+            "particle.phys_x",
+            p.phys_x,
+            p.phys_x - hw >= 2.0 * dx && p.phys_x + hw <= len - 2.0 * dx,
+            &format!(
+                "in [{:.4e}, {:.4e}] m (inside the channel)",
+                hw + 2.0 * dx,
+                len - hw - 2.0 * dx
+            ),
+        )?;
+        check(
+            "particle.density_ratio",
+            p.density_ratio,
+            p.density_ratio > 0.0 && p.density_ratio <= 100.0,
+            "in (0, 100]",
+        )?;
+        if p.mechanics == ParticleMechanics::Soft {
+            check(
+                "particle.ca",
+                p.ca,
+                p.ca > 0.0 && p.ca <= 1.0,
+                "in (0, 1] for a soft particle",
+            )?;
+            if p.shape == ParticleShape::Circle && p.bending_ratio == 0.0 {
+                // allowed: a circle holds its shape by the area penalty
+            }
+        }
+        check(
+            "particle.bending_ratio",
+            p.bending_ratio,
+            (0.0..=10.0).contains(&p.bending_ratio),
+            "in [0, 10]",
+        )?;
+        check(
+            "particle.area_penalty",
+            p.area_penalty,
+            (0.0..=100.0).contains(&p.area_penalty),
+            "in [0, 100]",
+        )?;
+        check(
+            "particle.marker_spacing",
+            p.marker_spacing,
+            (0.25..=2.0).contains(&p.marker_spacing),
+            "in [0.25, 2] lattice spacings",
+        )?;
+        Ok(())
+    }
+
+    fn validate_adhesion(
+        &self,
+        a: &AdhesionConfig,
+        p: &ParticleConfig,
+        conv: &UnitConverter,
+    ) -> Result<(), CasesError> {
+        check(
+            "adhesion.ligand_density",
+            a.ligand_density,
+            a.ligand_density > 0.0 && a.ligand_density <= 1.0,
+            "in (0, 1]",
+        )?;
+        check(
+            "adhesion.n_bonds_ref",
+            a.n_bonds_ref,
+            a.n_bonds_ref >= 1.0,
+            ">= 1",
+        )?;
+        check_pos("adhesion.sigma_tilde", a.sigma_tilde)?;
+        check_pos("adhesion.phys_y_cr", a.phys_y_cr)?;
+        check(
+            "adhesion.phys_rest_length",
+            a.phys_rest_length,
+            a.phys_rest_length > 0.0 && a.phys_rest_length < a.phys_y_cr,
+            &format!("in (0, adhesion.phys_y_cr = {:e}) m", a.phys_y_cr),
+        )?;
+        if a.phys_y_cr <= p.phys_gap {
+            return Err(CasesError::range(
+                "adhesion.phys_y_cr",
+                a.phys_y_cr,
+                format!(
+                    "must exceed particle.phys_gap = {:e} m, else no bond can ever form",
+                    p.phys_gap
+                ),
+            ));
+        }
+        check_pos("adhesion.kf_over_kr0", a.kf_over_kr0)?;
+        check_pos("adhesion.phys_k_r0", a.phys_k_r0)?;
+        check(
+            "adhesion.sigma_ts_ratio",
+            a.sigma_ts_ratio,
+            (0.0..=10.0).contains(&a.sigma_ts_ratio),
+            "in [0, 10] (< 1 slip, = 1 ideal, > 1 catch)",
+        )?;
+        check_pos("adhesion.phys_kbt", a.phys_kbt)?;
+        check_pos("adhesion.phys_gamma", a.phys_gamma)?;
+        let kf_dt = conv.rate_to_lattice(a.phys_k_r0 * a.kf_over_kr0);
+        if kf_dt > KINETIC_STEP_LIMIT {
+            return Err(CasesError::range(
+                "adhesion.phys_k_r0",
+                a.phys_k_r0,
+                format!(
+                    "gives k_f0 Δt = {kf_dt:.3} > {KINETIC_STEP_LIMIT} per lattice step; lower k_r0 or raise lattice.n_h"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn validate_stability(&self, conv: &UnitConverter) -> Result<(), CasesError> {
+        for s in crate::table::stability_numbers(self, conv)? {
+            if s.enforced && !s.ok() {
+                return Err(CasesError::range(
+                    s.field,
+                    format!("{:.4} ({})", s.value, s.name),
+                    format!(
+                        "{} must be <= {} ({}): {}",
+                        s.name, s.limit, s.reason, s.remedy
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}

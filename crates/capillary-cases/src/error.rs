@@ -1,0 +1,93 @@
+//! The crate's error type, [`CasesError`].
+
+use std::path::PathBuf;
+
+/// Errors of configuration, output and scene stepping.
+///
+/// Configuration errors name the offending field (dotted TOML path), its value and the accepted range, so the CLI
+/// can print them verbatim.
+#[derive(Debug, thiserror::Error)]
+pub enum CasesError {
+    /// A configuration value lies outside its accepted range.
+    #[error("invalid value for `{field}` = {value}: {accepted}")]
+    OutOfRange {
+        /// Dotted path of the field in the TOML file (e.g. `particle.aspect_ratio`).
+        field: String,
+        /// The value as written (or derived).
+        value: String,
+        /// Accepted range or the reason it was rejected.
+        accepted: String,
+    },
+    /// Two configuration sections contradict each other (e.g. a particle overlapping the cell).
+    #[error("inconsistent configuration: {0}")]
+    Inconsistent(String),
+    /// The TOML text could not be parsed or has unknown keys (the message names the key and line).
+    #[error("cannot parse {origin}: {message}")]
+    Parse {
+        /// File name or `<embedded>`.
+        origin: String,
+        /// Parser message, including the key and location.
+        message: String,
+    },
+    /// Unit conversion rejected the lattice parameters.
+    #[error("lattice parameters: {0}")]
+    Units(#[from] lbm_core::units::UnitsError),
+    /// An I/O operation failed.
+    #[error("I/O error on {path}: {source}")]
+    Io {
+        /// File concerned.
+        path: PathBuf,
+        /// Underlying error.
+        source: std::io::Error,
+    },
+    /// Encoding an output format failed (CSV, JSON, PNG, plot drawing).
+    #[error("cannot write {what}: {message}")]
+    Output {
+        /// What was being written.
+        what: String,
+        /// Underlying message.
+        message: String,
+    },
+    /// A non-finite value appeared while stepping a scene.
+    #[error("non-finite value at stage `{stage}` of step {step}")]
+    NonFinite {
+        /// Stage of [`crate::scene::Scene::step`] where it was detected.
+        stage: &'static str,
+        /// Step number.
+        step: u64,
+    },
+    /// A physics crate reported an error.
+    #[error("{stage}: {message}")]
+    Physics {
+        /// Stage or crate where it happened.
+        stage: &'static str,
+        /// The crate's error message.
+        message: String,
+    },
+    /// The requested scene name is not registered.
+    #[error("unknown scene `{0}` (see `capillary scenes`)")]
+    UnknownScene(String),
+}
+
+impl CasesError {
+    /// Shorthand for [`CasesError::OutOfRange`].
+    pub fn range(
+        field: impl Into<String>,
+        value: impl ToString,
+        accepted: impl Into<String>,
+    ) -> Self {
+        CasesError::OutOfRange {
+            field: field.into(),
+            value: value.to_string(),
+            accepted: accepted.into(),
+        }
+    }
+
+    /// Wraps an I/O error with its path.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        CasesError::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! # capillary-cases
+//!
+//! Scenes of a deformable blood cell meeting an adhering drug carrier in a narrow capillary, after Coclite,
+//! Pascazio, de Tullio & Decuzzi (J. Fluids Struct., arXiv 2210.06043): physical-unit configuration, the
+//! Table-1-form parameter table, observables, output (CSV, JSON, PNG, VTK) and — in `coupling/` and `scene` —
+//! the glue between the five physics crates.
+//!
+//! ## Units and conventions
+//!
+//! - Configs ([`config::SceneConfig`]) are TOML in SI: `phys_*` fields carry units in their docs; dimensionless
+//!   groups (Ca, σ̃, ratios) are unprefixed. Unknown keys are rejected.
+//! - The only conversion point is [`lbm_core::units::UnitConverter`] (physics.md §2.1). The simulated Reynolds
+//!   number `lattice.simulated_re` may be raised above the seed's 10⁻² for speed: the capillary number, the bond
+//!   stiffness relative to the viscous scale `σ/(μ u_max)` and the kinetic rates times `H/u_max` stay fixed.
+//! - Time is reported as `t u_max/H`; lengths in observables as multiples of `H`.
+//! - Geometry: channel `0 ≤ x ≤ L`, `0 ≤ y ≤ H`, inlet at `x = 0`, the particle on the lower wall `y = 0`.
+//!
+//! ## Modules
+//!
+//! | module | content |
+//! | --- | --- |
+//! | [`config`] | scene configuration, TOML loading, validation with named fields and ranges |
+//! | [`table`] | parameter table (SI / lattice / dimensionless + stability numbers), Markdown and CSV |
+//! | [`observables`] | δp, r, N_L/N_L,0, time series and summary |
+//! | [`output`] | run directory, atomic writes, PNG figures, VTK `.vti`/`.vtp`/`.pvd` |
+//! | [`scenes`] | registry of scenes with embedded default TOMLs |
+//! | [`sweep`] | sweep definitions (any field an axis) and the study's matrix |
+//!
+//! ## Features
+//!
+//! - `parallel`: forwards to `lbm-core/parallel` and `ibm-mls/parallel`.
+//!
+//! ## Example
+//!
+//! ```
+//! use capillary_cases::{config::SceneConfig, table::ParameterTable, DEFAULT_SCENE_TOML};
+//! let cfg = SceneConfig::from_toml_str(DEFAULT_SCENE_TOML, "<embedded>").unwrap();
+//! let conv = cfg.validate().unwrap();
+//! let table = ParameterTable::new(&cfg, &conv).unwrap();
+//! assert!(table.to_markdown().contains("Ca = ρνu_max/k_s"));
+//! assert!(table.stability.iter().all(|s| s.ok()));
+//! ```
+
+pub mod config;
+pub mod error;
+pub mod observables;
+pub mod output;
+pub mod scenes;
+pub mod sweep;
+pub mod table;
+
+pub use error::CasesError;
+
+/// The default scene of `capillary run` (a circular cell over a soft adhering particle, h/b = 0.25), embedded.
+pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/cell_over_soft_particle.toml");

@@ -1,0 +1,798 @@
+//! The run's parameter table in the form of the study's (missing) Table 1: every parameter in SI, in lattice
+//! units and as its dimensionless group, followed by the stability numbers and their limits.
+//!
+//! Printed at the start of every run and saved beside its output as `parameters.md` and `parameters.csv`.
+//!
+//! Stiffness reading (physics.md §6.1, §10.1) \[assumption\]: the seed's `k_s = ρνu_max/Ca` is a membrane
+//! modulus (force per length); an element of rest length `ℓ₀` is a spring of constant `k_s Δx/ℓ₀`, equal to the
+//! seed's `k_s` when elements are one lattice spacing long. This keeps the membrane response independent of the
+//! marker spacing.
+
+use crate::config::{
+    CellShape, KINETIC_STEP_LIMIT, MEMBRANE_STABILITY_LIMIT, ParticleMechanics, ParticleShape,
+    RateLawKind, SceneConfig,
+};
+use crate::error::CasesError;
+use lbm_core::units::UnitConverter;
+use std::fmt::Write as _;
+
+/// Area of the Evans–Fung biconcave contour over `R²`, `R` the half-width (physics.md §8.2) \[derived\].
+pub const BICONCAVE_AREA_OVER_R2: f64 = 0.891_231;
+/// Perimeter of the Evans–Fung biconcave contour over `R` (physics.md §8.2) \[derived\].
+pub const BICONCAVE_PERIMETER_OVER_R: f64 = 4.928_845;
+
+/// One row of the parameter table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamRow {
+    /// Parameter name.
+    pub name: String,
+    /// Symbol as in physics.md.
+    pub symbol: &'static str,
+    /// Value in SI (None if dimensionless only).
+    pub si: Option<f64>,
+    /// SI unit (empty for dimensionless).
+    pub unit: &'static str,
+    /// Value in lattice units (None if not meaningful).
+    pub lattice: Option<f64>,
+    /// Dimensionless group: name and value.
+    pub group: Option<(&'static str, f64)>,
+    /// Provenance tag: `seed`, `derived`, `assumption` or `config`.
+    pub source: &'static str,
+}
+
+/// A stability number with its limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StabilityNumber {
+    /// Name of the number (e.g. `lattice Mach`).
+    pub name: &'static str,
+    /// Config field to change if it is violated.
+    pub field: &'static str,
+    /// Value.
+    pub value: f64,
+    /// Accepted upper bound (`value <= limit`); for `τ` the lower bound is checked in [`UnitConverter`].
+    pub limit: f64,
+    /// Why the limit exists.
+    pub reason: &'static str,
+    /// What to change.
+    pub remedy: &'static str,
+    /// Whether validation rejects a violation (false: reported only, e.g. membranes are sub-stepped
+    /// automatically by `membrane::StabilityPolicy::AutoSubstep`).
+    pub enforced: bool,
+}
+
+impl StabilityNumber {
+    /// `value <= limit` and finite.
+    pub fn ok(&self) -> bool {
+        self.value.is_finite() && self.value <= self.limit
+    }
+}
+
+/// Geometry estimate of a body used for masses and marker counts (lattice units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyEstimate {
+    /// Enclosed area \[lu²\].
+    pub area: f64,
+    /// Perimeter \[lu\].
+    pub perimeter: f64,
+    /// Number of vertices (= elements) at the configured marker spacing.
+    pub n_vertices: usize,
+    /// Mean element length \[lu\].
+    pub ds: f64,
+}
+
+impl BodyEstimate {
+    fn new(area: f64, perimeter: f64, spacing: f64) -> Self {
+        let n = ((perimeter / spacing).round() as usize).max(8);
+        Self {
+            area,
+            perimeter,
+            n_vertices: n,
+            ds: perimeter / n as f64,
+        }
+    }
+    /// Vertex mass `ρ_body A / n_v` \[lu\] for a density ratio.
+    pub fn vertex_mass(&self, density_ratio: f64) -> f64 {
+        density_ratio * self.area / self.n_vertices as f64
+    }
+}
+
+/// Geometry estimate of the configured cell (lattice units), if any.
+pub fn cell_estimate(cfg: &SceneConfig, conv: &UnitConverter) -> Option<BodyEstimate> {
+    let c = cfg.cell.as_ref()?;
+    let r = conv.length_to_lattice(0.5 * c.phys_diameter);
+    let (a, p) = match c.shape {
+        CellShape::Circular | CellShape::Bullet => {
+            (std::f64::consts::PI * r * r, 2.0 * std::f64::consts::PI * r)
+        }
+        CellShape::Biconcave | CellShape::Parachute => (
+            BICONCAVE_AREA_OVER_R2 * r * r,
+            BICONCAVE_PERIMETER_OVER_R * r,
+        ),
+    };
+    Some(BodyEstimate::new(a, p, c.marker_spacing))
+}
+
+/// Geometry estimate of the configured particle (lattice units), if any.
+pub fn particle_estimate(cfg: &SceneConfig, conv: &UnitConverter) -> Option<BodyEstimate> {
+    let p = cfg.particle.as_ref()?;
+    let b = conv.length_to_lattice(p.phys_base);
+    let h = conv.length_to_lattice(p.phys_height());
+    let (a, per) = match p.shape {
+        ParticleShape::Rectangle => (b * h, 2.0 * (b + h)),
+        ParticleShape::Circle => (
+            std::f64::consts::PI * 0.25 * h * h,
+            std::f64::consts::PI * h,
+        ),
+    };
+    Some(BodyEstimate::new(a, per, p.marker_spacing))
+}
+
+/// Number of ligand-bearing base elements: `round(ρ_L × base elements)` (rectangle: elements on the base edge;
+/// circle: elements within `y_cr` of the wall at rest are counted the same way, i.e. the lower 1/4 of the outline)
+/// \[assumption, physics.md §2.2\].
+pub fn ligand_count(cfg: &SceneConfig, conv: &UnitConverter) -> usize {
+    let (Some(p), Some(est)) = (cfg.particle.as_ref(), particle_estimate(cfg, conv)) else {
+        return 0;
+    };
+    let base_elems = match p.shape {
+        ParticleShape::Rectangle => conv.length_to_lattice(p.phys_base) / est.ds,
+        ParticleShape::Circle => est.n_vertices as f64 / 4.0,
+    };
+    (cfg.adhesion_or_default().ligand_density * base_elems).round() as usize
+}
+
+/// Stability numbers of a configuration (lattice Mach, τ margin, membrane spring–mass numbers, kinetic step
+/// probabilities, bond spring–mass number).
+///
+/// # Errors
+/// [`CasesError::Units`] if the membrane stiffness cannot be formed (non-positive Ca).
+pub fn stability_numbers(
+    cfg: &SceneConfig,
+    conv: &UnitConverter,
+) -> Result<Vec<StabilityNumber>, CasesError> {
+    let mut out = vec![
+        StabilityNumber {
+            name: "lattice Mach √3·u_max,lu",
+            field: "lattice.mach_limit",
+            value: conv.mach(),
+            limit: conv.mach_limit(),
+            reason: "compressibility error O(Ma²)",
+            remedy: "lower lattice.simulated_re or lattice.u_max_lattice, or raise lattice.n_h",
+            enforced: true,
+        },
+        StabilityNumber {
+            name: "1/(τ − ½)",
+            field: "lattice.tau",
+            value: 1.0 / (conv.tau() - 0.5),
+            limit: 50.0,
+            reason: "BGK becomes unstable as τ → ½ (τ ≥ 0.52)",
+            remedy: "raise lattice.tau",
+            enforced: true,
+        },
+    ];
+    if let (Some(c), Some(est)) = (cfg.cell.as_ref(), cell_estimate(cfg, conv)) {
+        let ks = conv.membrane_stiffness_from_ca(c.ca)?;
+        let k_edge = ks / est.ds;
+        out.push(StabilityNumber {
+            name: "cell membrane S = 4k_e Δt²/(4 m_v)",
+            field: "cell.ca",
+            value: k_edge / est.vertex_mass(c.density_ratio),
+            limit: MEMBRANE_STABILITY_LIMIT,
+            reason: "explicit vertex update (membrane crate's S, spring bound only); sub-stepped automatically",
+            remedy: "lower lattice.simulated_re (or u_max_lattice), raise cell.ca, or coarsen cell.marker_spacing",
+            enforced: false,
+        });
+    }
+    if let (Some(p), Some(est)) = (cfg.particle.as_ref(), particle_estimate(cfg, conv)) {
+        let m_v = est.vertex_mass(p.density_ratio);
+        if p.mechanics == ParticleMechanics::Soft {
+            let ks = conv.membrane_stiffness_from_ca(p.ca)?;
+            out.push(StabilityNumber {
+                name: "particle membrane S = 4k_e Δt²/(4 m_v)",
+                field: "particle.ca",
+                value: ks / est.ds / m_v,
+                limit: MEMBRANE_STABILITY_LIMIT,
+                reason: "explicit vertex update (membrane crate's S, spring bound only); sub-stepped automatically",
+                remedy: "lower lattice.simulated_re, raise particle.ca, or raise lattice.n_h",
+                enforced: false,
+            });
+        }
+        if p.mechanics != ParticleMechanics::Fixed {
+            let a = cfg.adhesion_or_default();
+            let sigma = conv.bond_stiffness_from_sigma_tilde(a.sigma_tilde)?;
+            let kf_dt = conv.rate_to_lattice(a.phys_k_r0 * a.kf_over_kr0);
+            out.push(StabilityNumber {
+                name: "bond formation k_f0·Δt",
+                field: "adhesion.phys_k_r0",
+                value: kf_dt,
+                limit: KINETIC_STEP_LIMIT,
+                reason: "per-step probability 1 − exp(−kΔt) must resolve the kinetics",
+                remedy: "lower adhesion.phys_k_r0 or adhesion.kf_over_kr0, or refine lattice.n_h",
+                enforced: true,
+            });
+            // soft: one bond on a vertex of mass m_v; rigid: all ligands in parallel on the body mass
+            let (stiff, mass) = match p.mechanics {
+                ParticleMechanics::Soft => (sigma, m_v),
+                _ => (
+                    sigma * ligand_count(cfg, conv).max(1) as f64,
+                    p.density_ratio * est.area,
+                ),
+            };
+            out.push(StabilityNumber {
+                name: "bond spring S = σΔt²/(4m)",
+                field: "adhesion.sigma_tilde",
+                value: stiff / (4.0 * mass),
+                limit: MEMBRANE_STABILITY_LIMIT,
+                reason: "explicit update of the bonded vertices/body (same form as the membrane S)",
+                remedy: "lower adhesion.sigma_tilde or lattice.simulated_re",
+                enforced: true,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The full table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterTable {
+    /// Scene name.
+    pub scene: String,
+    /// Parameter rows.
+    pub rows: Vec<ParamRow>,
+    /// Stability numbers.
+    pub stability: Vec<StabilityNumber>,
+    /// Lattice nodes `nx × ny`.
+    pub nodes: (usize, usize),
+    /// Steps to `run.t_end`.
+    pub steps: u64,
+}
+
+/// Grid size `(nx, ny) = (round(L/Δx) + 1, N_H + 1)` (on-node walls).
+pub fn grid_shape(cfg: &SceneConfig, conv: &UnitConverter) -> (usize, usize) {
+    let nx = (cfg.channel.length_ratio * conv.n_h() as f64).round() as usize + 1;
+    (nx, conv.n_h() + 1)
+}
+
+/// Steps to reach `run.t_end`, rounded up.
+pub fn total_steps(cfg: &SceneConfig, conv: &UnitConverter) -> u64 {
+    conv.steps_for_convective_time(cfg.run.t_end).ceil() as u64
+}
+
+fn row(
+    name: impl Into<String>,
+    symbol: &'static str,
+    si: Option<f64>,
+    unit: &'static str,
+    lattice: Option<f64>,
+    group: Option<(&'static str, f64)>,
+    source: &'static str,
+) -> ParamRow {
+    ParamRow {
+        name: name.into(),
+        symbol,
+        si,
+        unit,
+        lattice,
+        group,
+        source,
+    }
+}
+
+impl ParameterTable {
+    /// Builds the table for a validated configuration.
+    ///
+    /// # Errors
+    /// As [`stability_numbers`].
+    pub fn new(cfg: &SceneConfig, conv: &UnitConverter) -> Result<Self, CasesError> {
+        let ch = &cfg.channel;
+        let s = conv.scales();
+        let mut rows = vec![
+            row(
+                "channel width",
+                "H",
+                Some(ch.phys_height),
+                "m",
+                Some(conv.n_h() as f64),
+                None,
+                "seed",
+            ),
+            row(
+                "channel length",
+                "L",
+                Some(ch.phys_length()),
+                "m",
+                Some(conv.length_to_lattice(ch.phys_length())),
+                Some(("L/H", ch.length_ratio)),
+                "seed",
+            ),
+            row(
+                "lattice spacing",
+                "Δx",
+                Some(conv.dx()),
+                "m",
+                Some(1.0),
+                Some(("N_H = H/Δx", conv.n_h() as f64)),
+                "assumption",
+            ),
+            row(
+                "time step",
+                "Δt",
+                Some(conv.dt()),
+                "s",
+                Some(1.0),
+                Some(("Δt·u_max/H", conv.u_max() / conv.n_h() as f64)),
+                "derived",
+            ),
+            row(
+                "relaxation time",
+                "τ",
+                None,
+                "",
+                Some(conv.tau()),
+                None,
+                "assumption",
+            ),
+            row(
+                "fluid density",
+                "ρ",
+                Some(s.phys_rho),
+                "kg/m³",
+                Some(1.0),
+                None,
+                "seed",
+            ),
+            row(
+                "kinematic viscosity (physical)",
+                "ν",
+                Some(s.phys_nu),
+                "m²/s",
+                None,
+                Some(("Re = u_max H/ν", conv.physical_reynolds())),
+                "seed",
+            ),
+            row(
+                "kinematic viscosity (simulated)",
+                "ν_sim",
+                Some(conv.velocity_to_physical(conv.nu()) * conv.dx()),
+                "m²/s",
+                Some(conv.nu()),
+                Some(("Re_sim", conv.simulated_reynolds())),
+                "assumption",
+            ),
+            row(
+                "centre-line velocity",
+                "u_max",
+                Some(s.phys_u_max),
+                "m/s",
+                Some(conv.u_max()),
+                Some(("Ma", conv.mach())),
+                "seed",
+            ),
+            row(
+                "end time",
+                "t_end",
+                Some(conv.time_to_physical(conv.steps_for_convective_time(cfg.run.t_end))),
+                "s",
+                Some(conv.steps_for_convective_time(cfg.run.t_end)),
+                Some(("t·u_max/H", cfg.run.t_end)),
+                "config",
+            ),
+        ];
+        if let (Some(c), Some(est)) = (cfg.cell.as_ref(), cell_estimate(cfg, conv)) {
+            let ks = conv.membrane_stiffness_from_ca(c.ca)?;
+            rows.push(row(
+                format!("cell diameter ({:?})", c.shape).to_lowercase(),
+                "D",
+                Some(c.phys_diameter),
+                "m",
+                Some(conv.length_to_lattice(c.phys_diameter)),
+                Some(("D/H", c.phys_diameter / ch.phys_height)),
+                "seed",
+            ));
+            rows.push(row(
+                "cell centre x",
+                "x_c0",
+                Some(c.phys_center[0]),
+                "m",
+                Some(conv.length_to_lattice(c.phys_center[0])),
+                Some(("x/H", c.phys_center[0] / ch.phys_height)),
+                "seed",
+            ));
+            rows.push(row(
+                "cell centre y",
+                "y_c0",
+                Some(c.phys_center[1]),
+                "m",
+                Some(conv.length_to_lattice(c.phys_center[1])),
+                Some(("y/H", c.phys_center[1] / ch.phys_height)),
+                "seed",
+            ));
+            rows.push(row(
+                "cell stretching modulus",
+                "k_s",
+                Some(conv.stiffness_to_physical(ks)),
+                "N/m",
+                Some(ks),
+                Some(("Ca = ρνu_max/k_s", c.ca)),
+                "seed",
+            ));
+            rows.push(row(
+                "cell bending modulus",
+                "k_b",
+                Some(c.bending_ratio * conv.stiffness_to_physical(ks) * c.phys_diameter.powi(2)),
+                "N·m",
+                Some(c.bending_ratio * ks * conv.length_to_lattice(c.phys_diameter).powi(2)),
+                Some(("k_b/(k_s D²)", c.bending_ratio)),
+                "seed",
+            ));
+            rows.push(row(
+                "cell area penalty",
+                "k_a",
+                None,
+                "",
+                Some(c.area_penalty),
+                Some(("k_a", c.area_penalty)),
+                "seed",
+            ));
+            rows.push(row(
+                "cell element length",
+                "ds",
+                Some(conv.length_to_physical(est.ds)),
+                "m",
+                Some(est.ds),
+                Some(("n_v (vertices)", est.n_vertices as f64)),
+                "assumption",
+            ));
+            rows.push(row(
+                "cell density ratio",
+                "ρ_c/ρ",
+                Some(c.density_ratio * s.phys_rho),
+                "kg/m³",
+                Some(c.density_ratio),
+                Some(("ρ_c/ρ", c.density_ratio)),
+                "seed",
+            ));
+        }
+        if let (Some(p), Some(est)) = (cfg.particle.as_ref(), particle_estimate(cfg, conv)) {
+            rows.push(row(
+                format!("particle base ({:?}, {:?})", p.shape, p.mechanics).to_lowercase(),
+                "b",
+                Some(p.phys_base),
+                "m",
+                Some(conv.length_to_lattice(p.phys_base)),
+                Some(("b/H", p.phys_base / ch.phys_height)),
+                "seed",
+            ));
+            rows.push(row(
+                "particle height",
+                "h",
+                Some(p.phys_height()),
+                "m",
+                Some(conv.length_to_lattice(p.phys_height())),
+                Some(("h/b", p.aspect_ratio)),
+                "seed",
+            ));
+            rows.push(row(
+                "particle centroid x",
+                "x_P0",
+                Some(p.phys_x),
+                "m",
+                Some(conv.length_to_lattice(p.phys_x)),
+                Some(("x/H", p.phys_x / ch.phys_height)),
+                "seed",
+            ));
+            rows.push(row(
+                "particle wall gap",
+                "y_P0",
+                Some(p.phys_gap),
+                "m",
+                Some(conv.length_to_lattice(p.phys_gap)),
+                Some(("y_P0/Δx", conv.length_to_lattice(p.phys_gap))),
+                "assumption",
+            ));
+            rows.push(row(
+                "particle density ratio",
+                "ρ_P/ρ",
+                Some(p.density_ratio * s.phys_rho),
+                "kg/m³",
+                Some(p.density_ratio),
+                Some(("ρ_P/ρ", p.density_ratio)),
+                "seed",
+            ));
+            rows.push(row(
+                "particle element length",
+                "ds",
+                Some(conv.length_to_physical(est.ds)),
+                "m",
+                Some(est.ds),
+                Some(("n_v (vertices)", est.n_vertices as f64)),
+                "assumption",
+            ));
+            if p.mechanics == ParticleMechanics::Soft {
+                let ks = conv.membrane_stiffness_from_ca(p.ca)?;
+                rows.push(row(
+                    "particle stretching modulus",
+                    "k_s,P",
+                    Some(conv.stiffness_to_physical(ks)),
+                    "N/m",
+                    Some(ks),
+                    Some(("Ca_P", p.ca)),
+                    "seed",
+                ));
+                rows.push(row(
+                    "particle bending modulus",
+                    "k_b,P",
+                    Some(p.bending_ratio * conv.stiffness_to_physical(ks) * p.phys_base.powi(2)),
+                    "N·m",
+                    Some(p.bending_ratio * ks * conv.length_to_lattice(p.phys_base).powi(2)),
+                    Some(("k_b/(k_s b²)", p.bending_ratio)),
+                    "assumption",
+                ));
+                rows.push(row(
+                    "particle area penalty",
+                    "k_a,P",
+                    None,
+                    "",
+                    Some(p.area_penalty),
+                    Some(("k_a", p.area_penalty)),
+                    "seed",
+                ));
+            }
+        }
+        if cfg.has_bonds() {
+            let a = cfg.adhesion_or_default();
+            let sigma = conv.bond_stiffness_from_sigma_tilde(a.sigma_tilde)?;
+            let sigma_si = conv.bond_stiffness_physical(a.sigma_tilde);
+            let kr0 = a.phys_k_r0;
+            let kf0 = kr0 * a.kf_over_kr0;
+            let t_adv = ch.phys_height / ch.phys_u_max;
+            let kbt_lu = conv.energy_to_lattice(a.phys_kbt);
+            let stretch = conv.length_to_lattice(a.phys_rest_length);
+            rows.extend([
+                row(
+                    "bond stiffness",
+                    "σ",
+                    Some(sigma_si),
+                    "N/m",
+                    Some(sigma),
+                    Some(("σ̃ = σH/(ρν²)", a.sigma_tilde)),
+                    "seed",
+                ),
+                row(
+                    "bond stiffness / viscous scale",
+                    "σ/(μu_max)",
+                    None,
+                    "",
+                    None,
+                    Some((
+                        "σ̃/Re (kept fixed)",
+                        a.sigma_tilde / conv.physical_reynolds(),
+                    )),
+                    "derived",
+                ),
+                row(
+                    "bond formation cut-off",
+                    "y_cr",
+                    Some(a.phys_y_cr),
+                    "m",
+                    Some(conv.length_to_lattice(a.phys_y_cr)),
+                    Some(("y_cr/H", a.phys_y_cr / ch.phys_height)),
+                    "seed",
+                ),
+                row(
+                    "bond rest length",
+                    "λ = y_cr,eq",
+                    Some(a.phys_rest_length),
+                    "m",
+                    Some(stretch),
+                    Some(("λ/y_cr", a.phys_rest_length / a.phys_y_cr)),
+                    "seed",
+                ),
+                row(
+                    "forward rate",
+                    "k_f0",
+                    Some(kf0),
+                    "1/s",
+                    Some(conv.rate_to_lattice(kf0)),
+                    Some(("k_f0 H/u_max", kf0 * t_adv)),
+                    "assumption",
+                ),
+                row(
+                    "reverse rate",
+                    "k_r0",
+                    Some(kr0),
+                    "1/s",
+                    Some(conv.rate_to_lattice(kr0)),
+                    Some(("k_r0 H/u_max", kr0 * t_adv)),
+                    "assumption",
+                ),
+                row(
+                    "affinity",
+                    "k_f0/k_r0",
+                    None,
+                    "",
+                    None,
+                    Some(("k_f0/k_r0", a.kf_over_kr0)),
+                    "seed",
+                ),
+                row(
+                    "transition-state stiffness",
+                    "σ_ts",
+                    Some(a.sigma_ts_ratio * sigma_si),
+                    "N/m",
+                    Some(a.sigma_ts_ratio * sigma),
+                    Some(("σ_ts/σ", a.sigma_ts_ratio)),
+                    "assumption",
+                ),
+                row(
+                    "thermal energy",
+                    "k_BT",
+                    Some(a.phys_kbt),
+                    "J",
+                    Some(kbt_lu),
+                    Some(("σλ²/(2k_BT)", sigma * stretch * stretch / (2.0 * kbt_lu))),
+                    "assumption",
+                ),
+                row(
+                    "ligand density",
+                    "ρ_L",
+                    None,
+                    "",
+                    None,
+                    Some(("ρ_L", a.ligand_density)),
+                    "seed",
+                ),
+                row(
+                    "ligand-bearing elements",
+                    "N_lig",
+                    None,
+                    "",
+                    Some(ligand_count(cfg, conv) as f64),
+                    Some(("N_L,0 (reference)", a.n_bonds_ref)),
+                    "derived",
+                ),
+                row(
+                    "rate law",
+                    match a.rate_law {
+                        RateLawKind::Dembo => "Dembo 1988",
+                        RateLawKind::Bell => "Bell 1978",
+                    },
+                    None,
+                    "",
+                    None,
+                    None,
+                    "assumption",
+                ),
+            ]);
+        }
+        if cfg.cell.is_some() || cfg.particle.is_some() {
+            rows.push(row(
+                "repulsion range",
+                "d_rep",
+                Some(cfg.contact.repulsion_range * conv.dx()),
+                "m",
+                Some(cfg.contact.repulsion_range),
+                Some(("d_rep/Δx", cfg.contact.repulsion_range)),
+                "assumption",
+            ));
+            rows.push(row(
+                "repulsion prefactor",
+                "c_rep",
+                None,
+                "",
+                Some(cfg.contact.repulsion_strength),
+                None,
+                "seed",
+            ));
+            rows.push(row(
+                "load probe distance",
+                "h_probe",
+                Some(cfg.ibm.probe_distance * conv.dx()),
+                "m",
+                Some(cfg.ibm.probe_distance),
+                Some(("h_probe/Δx", cfg.ibm.probe_distance)),
+                "seed",
+            ));
+        }
+        Ok(Self {
+            scene: cfg.name.clone(),
+            rows,
+            stability: stability_numbers(cfg, conv)?,
+            nodes: grid_shape(cfg, conv),
+            steps: total_steps(cfg, conv),
+        })
+    }
+
+    /// Markdown rendering (headings, parameter table, stability table).
+    pub fn to_markdown(&self) -> String {
+        let f = |v: Option<f64>| v.map(|x| format!("{x:.4e}")).unwrap_or_else(|| "–".into());
+        let mut s = String::new();
+        let _ = writeln!(s, "# Parameters of `{}` (Table-1 form)\n", self.scene);
+        let _ = writeln!(
+            s,
+            "Grid {} × {} nodes, {} steps.\n",
+            self.nodes.0, self.nodes.1, self.steps
+        );
+        s.push_str("| parameter | symbol | SI | unit | lattice | dimensionless group | source |\n");
+        s.push_str("| --- | --- | --- | --- | --- | --- | --- |\n");
+        for r in &self.rows {
+            let g = r
+                .group
+                .map(|(n, v)| format!("{n} = {v:.4e}"))
+                .unwrap_or_else(|| "–".into());
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} |",
+                r.name,
+                r.symbol,
+                f(r.si),
+                if r.unit.is_empty() { "–" } else { r.unit },
+                f(r.lattice),
+                g,
+                r.source
+            );
+        }
+        s.push_str("\n## Stability numbers\n\n| number | value | limit | status | reason |\n| --- | --- | --- | --- | --- |\n");
+        for n in &self.stability {
+            let _ = writeln!(
+                s,
+                "| {} | {:.4e} | {} | {} | {} |",
+                n.name,
+                n.value,
+                n.limit,
+                match (n.ok(), n.enforced) {
+                    (true, _) => "ok",
+                    (false, true) => "VIOLATED",
+                    (false, false) => "above limit: sub-stepped",
+                },
+                n.reason
+            );
+        }
+        s
+    }
+
+    /// CSV rendering: `kind,name,symbol,si,unit,lattice,group,group_value,source` (stability rows use kind
+    /// `stability`, with `si` = value and `lattice` = limit).
+    pub fn to_csv(&self) -> String {
+        let q = |x: &str| format!("\"{}\"", x.replace('"', "\"\""));
+        let f = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
+        let mut s = String::from("kind,name,symbol,si,unit,lattice,group,group_value,source\n");
+        for r in &self.rows {
+            let (gn, gv) = r
+                .group
+                .map(|(n, v)| (n, format!("{v:e}")))
+                .unwrap_or(("", String::new()));
+            let _ = writeln!(
+                s,
+                "parameter,{},{},{},{},{},{},{},{}",
+                q(&r.name),
+                q(r.symbol),
+                f(r.si),
+                q(r.unit),
+                f(r.lattice),
+                q(gn),
+                gv,
+                r.source
+            );
+        }
+        for n in &self.stability {
+            let _ = writeln!(
+                s,
+                "stability,{},{},{:e},,{:e},{},,{}",
+                q(n.name),
+                q(n.field),
+                n.value,
+                n.limit,
+                q(n.reason),
+                if n.ok() { "ok" } else { "violated" }
+            );
+        }
+        s
+    }
+}
+
+impl std::fmt::Display for ParameterTable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.to_markdown())
+    }
+}
