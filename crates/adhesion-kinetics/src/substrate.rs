@@ -13,8 +13,12 @@ use crate::{Pt2, Vec2};
 ///
 /// Lattice convention of the workspace: the channel's on-node walls are `y = 0` (bottom, `n = +y`) and
 /// `y = ny − 1` (top, `n = −y`); see [`Wall::bottom`], [`Wall::top`], [`Substrate::channel`].
+///
+/// With the `serde` feature a deserialised wall goes through [`Wall::new`] and [`Wall::with_extent`], so a
+/// zero or non-finite normal or an inverted extent is rejected and the normal is normalised.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "WallRepr"))]
 pub struct Wall {
     origin: Pt2,
     normal: Vec2,
@@ -115,6 +119,28 @@ impl Wall {
                 let s = (x - self.origin).dot(&self.tangent());
                 lo <= s && s <= hi
             }
+        }
+    }
+}
+
+/// Unvalidated serde form of [`Wall`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct WallRepr {
+    origin: Pt2,
+    normal: Vec2,
+    extent: Option<[f64; 2]>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<WallRepr> for Wall {
+    type Error = AdhesionError;
+
+    fn try_from(r: WallRepr) -> Result<Self, AdhesionError> {
+        let w = Wall::new(r.origin, r.normal)?;
+        match r.extent {
+            Some([lo, hi]) => w.with_extent(lo, hi),
+            None => Ok(w),
         }
     }
 }

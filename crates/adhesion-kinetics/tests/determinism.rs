@@ -204,4 +204,20 @@ fn json_checkpoint_round_trips_and_continues_identically() {
     let wall = Substrate::channel(0.0, 60.0).unwrap();
     let back: Substrate = serde_json::from_str(&serde_json::to_string(&wall).unwrap()).unwrap();
     assert_eq!(back, wall);
+    // Deserialised walls are validated and normalised.
+    let tilted: adhesion_kinetics::Wall =
+        serde_json::from_str(r#"{"origin":[0.0,1.0],"normal":[0.0,2.0],"extent":null}"#).unwrap();
+    assert_eq!(tilted.normal(), Vec2::new(0.0, 1.0));
+    assert!(
+        serde_json::from_str::<adhesion_kinetics::Wall>(
+            r#"{"origin":[0.0,1.0],"normal":[0.0,0.0],"extent":null}"#
+        )
+        .is_err()
+    );
+    assert!(
+        serde_json::from_str::<adhesion_kinetics::Wall>(
+            r#"{"origin":[0.0,1.0],"normal":[0.0,1.0],"extent":[2.0,1.0]}"#
+        )
+        .is_err()
+    );
 }
