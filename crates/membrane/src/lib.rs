@@ -90,3 +90,8 @@ pub use repulsion::{
 };
 pub use shapes::BiconcaveThickness;
 pub use spring::{StiffnessConvention, Stretching};
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -296,3 +296,37 @@ fn study_bending_seed_weights_torque_free_on_equal_edges_and_zero_at_rest() {
         "zero force in the reference state"
     );
 }
+
+#[test]
+fn every_model_adds_into_the_buffer_never_overwrites() {
+    let reference = ngon(10, 4.0, 0.0);
+    let mesh = Mesh::from_reference(reference.clone()).unwrap();
+    let x: Vec<Pt2> = reference
+        .iter()
+        .map(|p| Pt2::new(1.1 * p.x, 0.95 * p.y))
+        .collect();
+    let models: Vec<Model> = vec![
+        Stretching::new(0.1).unwrap().into(),
+        Bending::new(0.1).unwrap().into(),
+        ExactBending::new(0.1).unwrap().into(),
+        AreaPenalty::default().into(),
+    ];
+    for m in &models {
+        let clean = forces(m, &mesh, &x);
+        let offset = Vec2::new(0.25, -0.5);
+        let mut f = vec![offset; 10];
+        m.accumulate_forces(&mesh, &x, &mut f);
+        for (a, b) in f.iter().zip(&clean) {
+            assert!(
+                (a - offset - b).norm() < 1e-15,
+                "{} must add to the buffer",
+                m.name()
+            );
+        }
+        assert!(
+            clean.iter().any(|v| v.norm() > 1e-6),
+            "{}: the deformed test chain is loaded",
+            m.name()
+        );
+    }
+}

@@ -246,3 +246,92 @@ fn pulled_cell_keeps_its_area_within_the_laplace_estimate() {
         "area deviation {worst:e} while deformed exceeds F/(R k_a p_ref) = {tol:e}"
     );
 }
+
+/// A user model: uniform internal pressure p, E = −p A, F_i = p ∂A/∂x_i (exercises `add_custom_model`).
+#[derive(Debug)]
+struct Pressure(f64);
+
+impl membrane::ForceModel for Pressure {
+    fn name(&self) -> &'static str {
+        "pressure"
+    }
+    fn energy(&self, _mesh: &Mesh, x: &[Pt2]) -> f64 {
+        -self.0 * diagnostics::area(x)
+    }
+    fn accumulate_forces(&self, _mesh: &Mesh, x: &[Pt2], f: &mut [Vec2]) {
+        let n = x.len();
+        for i in 0..n {
+            let d = x[(i + 1) % n] - x[(i + n - 1) % n];
+            f[i] += Vec2::new(d.y, -d.x) * (0.5 * self.0);
+        }
+    }
+    fn is_exact_gradient(&self) -> bool {
+        true
+    }
+    fn stiffness_bound(&self, _mesh: &Mesh) -> f64 {
+        self.0 // ‖p ∇²A‖ ≤ p
+    }
+}
+
+fn pressurised_radius(n: usize, convention: membrane::StiffnessConvention) -> f64 {
+    let r0 = 8.0;
+    let mesh = Mesh::from_reference(ngon(n, r0, 0.0)).unwrap();
+    let mut m = Membrane::new(mesh, 0.05, IntegratorParams::default())
+        .unwrap()
+        .with_model(Stretching::with_convention(0.05, convention).unwrap())
+        .unwrap()
+        .with_model(AreaPenalty::new(1.0, 0.01).unwrap())
+        .unwrap();
+    m.add_custom_model(Box::new(Pressure(2e-3))).unwrap();
+    relax(&mut m, 6000);
+    let speed = m.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max);
+    assert!(
+        speed < 1e-10,
+        "n = {n}: not at equilibrium (speed {speed:e})"
+    );
+    m.positions().iter().map(|p| p.coords.norm()).sum::<f64>() / n as f64
+}
+
+#[test]
+fn tension_modulus_convention_converges_under_marker_refinement() {
+    // Continuum equilibrium of a pressurised ring with tension T = K_s (R/R₀ − 1) [derived, Laplace]:
+    // K_s (R/R₀ − 1) = (p + k_a p_ref (1 − R²/R₀²)) R. The polygon adds a factor cos(π/n) on the right, so
+    // with k_e = K_s/l₀ (TensionModulus) R_n → R_cont with error O(1/n²); with the literal k_s the
+    // effective modulus k_s l₀ falls as 1/n and R_n does not converge.
+    use membrane::StiffnessConvention::{Literal, TensionModulus};
+    let (r0, ks, kp, p) = (8.0, 0.05, 0.01, 2e-3);
+    let g = |r: f64| ks * (r / r0 - 1.0) - (p + kp * (1.0 - r * r / (r0 * r0))) * r;
+    let (mut lo, mut hi) = (r0, 2.0 * r0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if g(mid) < 0.0 { lo = mid } else { hi = mid }
+    }
+    let r_cont = 0.5 * (lo + hi);
+    let mut errors = Vec::new();
+    for n in [24usize, 48, 96] {
+        let r = pressurised_radius(n, TensionModulus);
+        let rel = (r - r_cont).abs() / (r_cont - r0);
+        eprintln!(
+            "TensionModulus n = {n}: R = {r:.8}, continuum {r_cont:.8}, relative deflection error {rel:e}"
+        );
+        assert!(
+            rel < 1.5 / (n * n) as f64,
+            "n = {n}: deflection error {rel:e} > 1.5/n^2 (polygon factor cos(pi/n))"
+        );
+        errors.push(rel);
+    }
+    let order = (errors[0] / errors[2]).log2() / 2.0;
+    assert!(
+        (order - 2.0).abs() < 0.2,
+        "observed convergence order {order:.3}, expected 2"
+    );
+    let (a, b) = (
+        pressurised_radius(24, Literal),
+        pressurised_radius(96, Literal),
+    );
+    eprintln!("Literal: R(24) = {a:.6}, R(96) = {b:.6}");
+    assert!(
+        (a - b).abs() > 0.1 * (a - r0),
+        "literal k_s: R(24) = {a}, R(96) = {b} should differ (no convergence)"
+    );
+}
