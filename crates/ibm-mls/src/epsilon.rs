@@ -179,7 +179,11 @@ mod tests {
     use super::*;
     use crate::{GridShape, Kernel, MlsExponential, Pt2, Roma3, circle_vertices};
 
-    fn gram<K: Kernel>(k: K, pts: &[Pt2], shape: &GridShape) -> (Vec<Stencil>, nalgebra::DMatrix<f64>) {
+    fn gram<K: Kernel>(
+        k: K,
+        pts: &[Pt2],
+        shape: &GridShape,
+    ) -> (Vec<Stencil>, nalgebra::DMatrix<f64>) {
         let mut st = vec![Stencil::default(); pts.len()];
         for (l, p) in pts.iter().enumerate() {
             k.build(l, *p, shape, &mut st[l], None).unwrap();
@@ -201,7 +205,12 @@ mod tests {
     }
 
     fn check<K: Kernel>(k: K) {
-        let shape = GridShape { nx: 64, ny: 48, periodic_x: true, periodic_y: false };
+        let shape = GridShape {
+            nx: 64,
+            ny: 48,
+            periodic_x: true,
+            periodic_y: false,
+        };
         let v = circle_vertices(Pt2::new(30.3, 23.7), 8.0, 40, 0.1);
         let (st, b) = gram(k, &v, &shape);
         let mut c = vec![0.0; v.len()];

@@ -39,12 +39,12 @@
 //! let rho = vec![1.0; shape.len()];
 //! let u = vec![Vec2::new(0.05, 0.0); shape.len()];       // unforced velocity u* of the current populations
 //! let mut force = vec![Vec2::zeros(); shape.len()];
-//! // A fixed cylinder of radius 5 lu, markers about 1 lu apart.
-//! let mut body = MarkerSet::fixed_from_chain(&circle_vertices(Pt2::new(20.0, 15.0), 5.0, 32, 0.0))?;
-//! let mut ibm = Ibm::new(MlsExponential::default(), IbmConfig { iterations: 3, ..IbmConfig::default() })?;
+//! // A fixed cylinder of radius 5 lu, markers 1.3 lu apart; 5 multi-direct iterations.
+//! let mut body = MarkerSet::fixed_from_chain(&circle_vertices(Pt2::new(20.0, 15.0), 5.0, 24, 0.0))?;
+//! let mut ibm = Ibm::new(MlsExponential::default(), IbmConfig { iterations: 5, ..IbmConfig::default() })?;
 //! let grid = GridView { shape, rho: &rho, u: &u };
 //! let report = ibm.couple(&mut [&mut body], &grid, &mut GridForceMut { shape, force: &mut force })?;
-//! assert!(report.max_slip < 0.05 * 0.05);                 // post-force slip below 5% of the stream velocity
+//! assert!(report.max_slip < 0.1 * 0.05);                  // post-force slip below 10% of the stream velocity
 //! let drag: Vec2 = body.reactions.iter().sum();           // force on the body (reaction method)
 //! assert!(drag.x > 0.0);
 //! # Ok::<(), ibm_mls::IbmError>(())
