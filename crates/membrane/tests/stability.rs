@@ -154,8 +154,9 @@ fn a_diverging_run_ends_in_a_typed_error_not_nan() {
 }
 
 #[test]
-fn sub_steps_do_not_change_a_stable_trajectory_much() {
-    // Same law, finer time integration: the trajectories with 1 and 4 sub-steps agree to first order in δt.
+fn sub_steps_integrate_the_same_law_more_finely() {
+    // Same first-order law, finer time integration: after 5 steps the 1- and 4-sub-step trajectories differ by
+    // a fraction of the displacement (O(δt) time-discretisation error), and not by zero (the sub-steps act).
     let mut a = ring(0.2, StabilityPolicy::Reject).unwrap();
     let mut b = ring(0.2, StabilityPolicy::Reject).unwrap();
     b.set_integrator(IntegratorParams {
@@ -163,17 +164,30 @@ fn sub_steps_do_not_change_a_stable_trajectory_much() {
         ..Default::default()
     })
     .unwrap();
+    assert_eq!(b.stability().substeps, 4);
+    assert!(
+        (b.stability().stability_number - 0.05).abs() < 1e-12,
+        "S/s = 0.2/4"
+    );
+    let x0 = a.positions().to_vec();
     let (_, ea, _) = run(&mut a, 5).unwrap();
     let (e0, eb, _) = run(&mut b, 5).unwrap();
     assert!(eb < e0 && ea < e0, "both decay");
+    let disp = a
+        .positions()
+        .iter()
+        .zip(&x0)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max);
     let d = a
         .positions()
         .iter()
         .zip(b.positions())
         .map(|(p, q)| (p - q).norm())
         .fold(0.0, f64::max);
+    eprintln!("1 vs 4 sub-steps: max difference {d:e}, max displacement {disp:e}");
     assert!(
-        d < 1e-3,
-        "1 vs 4 sub-steps: max position difference {d:e} (perturbation amplitude 1e-3)"
+        d > 1e-3 * disp && d < 0.25 * disp,
+        "1 vs 4 sub-steps differ by {d:e}, displacement {disp:e}"
     );
 }
