@@ -36,5 +36,6 @@ fn cavity_re100_centre_line_matches_ghia() {
         let u = ((1.0 - t) * s.velocity()[lat.index(mid, j0)].x + t * s.velocity()[lat.index(mid, j0 + 1)].x) / u_lid;
         worst = worst.max((u - u_ref).abs());
     }
+    eprintln!("cavity Re=100 N=65: max |u − u_Ghia|/U = {worst:.4}");
     assert!(worst < 0.02, "max |u − u_Ghia|/U = {worst:.4} ≥ 0.02 at N = 65 (Ghia et al. 1982, Re = 100)");
 }

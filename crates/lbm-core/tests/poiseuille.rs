@@ -14,8 +14,10 @@ fn zou_he_walls_reproduce_parabola_to_round_off_bgk_and_trt() {
         // u_max scaled so that Ma stays small and the steady state is reached at every τ.
         let u_max = 1e-3;
         let e = force_driven_poiseuille(Bgk::new(tau).unwrap(), 21, true, u_max);
+        eprintln!("Zou–He walls, BGK τ={tau}: relative L∞ error {e:.2e}");
         assert!(e <= 1e-9, "BGK τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, physics.md §9.1)");
         let e = force_driven_poiseuille(Trt::with_tau(tau).unwrap(), 21, true, u_max);
+        eprintln!("Zou–He walls, TRT τ={tau}: relative L∞ error {e:.2e}");
         assert!(e <= 1e-9, "TRT τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, physics.md §9.1)");
     }
 }
@@ -24,6 +26,7 @@ fn zou_he_walls_reproduce_parabola_to_round_off_bgk_and_trt() {
 fn bounce_back_trt_magic_three_sixteenths_is_exact_for_every_tau() {
     for tau in TAUS {
         let e = force_driven_poiseuille(Trt::with_tau(tau).unwrap(), 21, false, 1e-3);
+        eprintln!("bounce-back, TRT Λ=3/16 τ={tau}: relative L∞ error {e:.2e}");
         assert!(
             e <= 1e-9,
             "TRT Λ=3/16 bounce-back τ={tau}: error {e:.3e} > 1e-9 (exact by Ginzburg, Verhaeghe & d'Humières 2008)"
@@ -45,6 +48,7 @@ fn bounce_back_bgk_error_grows_with_tau_as_lambda_minus_three_sixteenths() {
         let e = force_driven_poiseuille(Bgk::new(tau).unwrap(), ny, false, 1e-3);
         let lambda: f64 = (tau - 0.5) * (tau - 0.5);
         let predicted = 16.0 / 3.0 * (lambda - 3.0 / 16.0) / (h * h);
+        eprintln!("bounce-back, BGK τ={tau}: relative L∞ error {e:.4e}, predicted {predicted:.4e}");
         assert!(e > prev, "BGK bounce-back error must grow with τ: τ={tau} error {e:.3e} ≤ {prev:.3e}");
         assert!(
             (e / predicted - 1.0).abs() < 0.01,
@@ -61,6 +65,7 @@ fn bounce_back_bgk_converges_second_order() {
         .iter()
         .map(|&ny| force_driven_poiseuille(Bgk::new(tau).unwrap(), ny, false, 1e-3))
         .collect();
+    eprintln!("bounce-back BGK τ=0.8, ny = 11, 21, 41: errors {errs:?}");
     let o1 = (errs[0] / errs[1]).ln() / (21.0f64 / 11.0).ln();
     let o2 = (errs[1] / errs[2]).ln() / (41.0f64 / 21.0).ln();
     assert!(
@@ -97,6 +102,7 @@ fn pressure_driven_channel_matches_poiseuille() {
         den += exact * exact;
     }
     let l2 = (num / den).sqrt();
+    eprintln!("pressure-driven channel: profile relative L2 error {l2:.3e}");
     assert!(l2 < 1e-3, "profile relative L2 error {l2:.3e} ≥ 1e-3 (physics.md §9.1 tolerance A)");
     // Pressure gradient in the middle half against −8μu_max/H² (μ = ρ₀ν).
     let p_mean = |i: usize| (1..ny - 1).map(|j| s.pressure(i, j)).sum::<f64>() / (ny - 2) as f64;
@@ -105,10 +111,12 @@ fn pressure_driven_channel_matches_poiseuille() {
     let rho_mid = s.density()[lat.index(xm, ny / 2)];
     let want = -8.0 * rho_mid * nu * u_max / (h * h);
     let rel = (dpdx / want - 1.0).abs();
+    eprintln!("pressure-driven channel: dp/dx relative error {rel:.3e}");
     assert!(rel < 0.01, "dp/dx = {dpdx:.5e}, analytic {want:.5e}: relative error {rel:.3e} ≥ 1% (8μu_max/H²)");
     let dp_total = p_mean(0) - p_mean(nx - 1);
     let want_total = 8.0 * nu * u_max * (nx - 1) as f64 / (h * h);
     let rel_total = (dp_total / want_total - 1.0).abs();
+    eprintln!("pressure-driven channel: total pressure drop relative error {rel_total:.3e}");
     assert!(
         rel_total < 0.01,
         "pressure drop over L = {dp_total:.5e}, analytic 8μu_max L/H² = {want_total:.5e}: error {rel_total:.3e} ≥ 1%"
@@ -117,6 +125,7 @@ fn pressure_driven_channel_matches_poiseuille() {
     let tau_w = s.deviatoric_stress(xm, 0)[(0, 1)];
     let want_w = 4.0 * rho_mid * nu * u_max / h;
     let rel_w = (tau_w / want_w - 1.0).abs();
+    eprintln!("pressure-driven channel: wall shear stress relative error {rel_w:.3e}");
     assert!(rel_w < 0.01, "wall shear {tau_w:.5e} vs 4μu_max/H = {want_w:.5e}: error {rel_w:.3e} ≥ 1%");
 }
 
@@ -138,6 +147,7 @@ fn force_driven_stress_profile_matches_mu_du_dy() {
         err = err.max((s.deviatoric_stress(0, j)[(0, 1)] - want).abs());
     }
     let scale = 4.0 * nu * u_max / h;
+    eprintln!("force-driven stress profile: max |σ'_xy − μ du/dy| / τ_w = {:.2e}", err / scale);
     assert!(err / scale < 1e-6, "σ'_xy max error {:.3e} of the wall value (analytic μ du/dy)", err / scale);
 }
 
@@ -158,6 +168,7 @@ fn couette_profile_is_linear_to_round_off() {
             let u = s.velocity()[lat.index(1, j)];
             err = err.max((u.x - u_wall * j as f64 / h).abs()).max(u.y.abs());
         }
+        eprintln!("Couette τ={tau}: relative L∞ error {:.2e}", err / u_wall);
         assert!(err / u_wall < 1e-10, "Couette τ={tau}: relative L∞ error {:.3e} ≥ 1e-10 (linear profile)", err / u_wall);
     }
 }
