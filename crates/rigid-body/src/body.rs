@@ -479,7 +479,13 @@ impl RigidBody2 {
     ///
     /// # Errors
     /// [`RigidBodyError::InvalidParameter`] for a non-finite value (body unchanged).
-    pub fn set_state(&mut self, centroid: Pt2, angle: f64, velocity: Vec2, omega: f64) -> Result<()> {
+    pub fn set_state(
+        &mut self,
+        centroid: Pt2,
+        angle: f64,
+        velocity: Vec2,
+        omega: f64,
+    ) -> Result<()> {
         finite("centroid.x", centroid.x)?;
         finite("centroid.y", centroid.y)?;
         finite("angle", angle)?;
@@ -631,7 +637,12 @@ impl RigidBody2 {
     /// [`RigidBodyError::LengthMismatch`] unless one force per marker; [`RigidBodyError::NonFiniteLoad`] naming the
     /// first non-finite marker force (accumulators unchanged).
     pub fn accumulate_marker_forces(&mut self, forces: &[Vec2]) -> Result<()> {
-        let (f, m) = sum_loads("marker forces", self.markers.positions(), self.centroid, forces)?;
+        let (f, m) = sum_loads(
+            "marker forces",
+            self.markers.positions(),
+            self.centroid,
+            forces,
+        )?;
         self.force += f;
         self.torque += m;
         Ok(())
@@ -711,10 +722,22 @@ impl RigidBody2 {
             BodyKind::Free => {
                 let q = [self.centroid.x, self.centroid.y, self.angle];
                 let v = [self.velocity.x, self.velocity.y, self.omega];
-                let a = [force.x / self.m_eff, force.y / self.m_eff, torque / self.i_eff];
-                let (qn, vn, scheme) =
-                    advance(self.integrator, self.extrapolation, &self.history, q, v, a, dt);
-                if !qn.iter().chain(vn.iter()).all(|x| x.is_finite()) || !(self.time + dt).is_finite()
+                let a = [
+                    force.x / self.m_eff,
+                    force.y / self.m_eff,
+                    torque / self.i_eff,
+                ];
+                let (qn, vn, scheme) = advance(
+                    self.integrator,
+                    self.extrapolation,
+                    &self.history,
+                    q,
+                    v,
+                    a,
+                    dt,
+                );
+                if !qn.iter().chain(vn.iter()).all(|x| x.is_finite())
+                    || !(self.time + dt).is_finite()
                 {
                     return Err(RigidBodyError::NonFiniteState {
                         step: self.steps,

@@ -22,8 +22,8 @@
 //!
 //! # Start-up (documented contract)
 //! BDF2 needs two past levels. The **first step** after construction, [`crate::RigidBody2::set_state`],
-//! [`crate::RigidBody2::set_kind`], [`crate::RigidBody2::reset_history`] or a change of `Δt` (relative change
-//! > 10⁻¹², BDF2 here is the constant-step formula) is a BDF1 step `v¹ = v⁰ + a Δt`, `q¹ = q⁰ + v¹ Δt` with
+//! [`crate::RigidBody2::set_kind`], [`crate::RigidBody2::set_integrator`], [`crate::RigidBody2::reset_history`]
+//! or a change of `Δt` by more than 10⁻¹² relative (BDF2 here is the constant-step formula) is a BDF1 step `v¹ = v⁰ + a Δt`, `q¹ = q⁰ + v¹ Δt` with
 //! `a* = a` (no previous load to extrapolate from). The **second step** is the first BDF2 step, with the start-up
 //! level `(q¹, v¹)` and the initial level `(q⁰, v⁰)` as history, and the first with a load extrapolation. The BDF1
 //! step's local error is `O(Δt²)` and it is taken once, so the global error stays `O(Δt²)`.
@@ -175,7 +175,12 @@ impl InternalMomentumRate {
     /// # Errors
     /// [`RigidBodyError::InvalidParameter`] for a non-positive `dt`; [`RigidBodyError::NonFiniteLoad`] for a
     /// non-finite measurement (the previous measurement is kept).
-    pub fn update(&mut self, momentum: Vec2, angular_momentum: f64, dt: f64) -> Result<(Vec2, f64)> {
+    pub fn update(
+        &mut self,
+        momentum: Vec2,
+        angular_momentum: f64,
+        dt: f64,
+    ) -> Result<(Vec2, f64)> {
         positive("dt", dt)?;
         if !(momentum.x.is_finite() && momentum.y.is_finite() && angular_momentum.is_finite()) {
             return Err(RigidBodyError::NonFiniteLoad {

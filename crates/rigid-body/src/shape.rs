@@ -210,16 +210,22 @@ fn check_polygon(v: &[Vec2]) -> Result<()> {
         if v[i] == v[(i + 1) % n] {
             return Err(degenerate(
                 "polygon",
-                format!("vertices {i} and {} coincide (zero-length edge)", (i + 1) % n),
+                format!(
+                    "vertices {i} and {} coincide (zero-length edge)",
+                    (i + 1) % n
+                ),
             ));
         }
     }
     let scale = v.iter().map(|p| p.norm_squared()).fold(0.0, f64::max);
     let a2 = twice_signed_area(v);
-    if !(a2.abs() > 1e-14 * scale) {
+    if a2.is_nan() || a2.abs() <= 1e-14 * scale {
         return Err(degenerate(
             "polygon",
-            format!("signed area {} is zero at the scale of the vertices", 0.5 * a2),
+            format!(
+                "signed area {} is zero at the scale of the vertices",
+                0.5 * a2
+            ),
         ));
     }
     // O(n²) simplicity check: non-adjacent edges must not touch. Run once, at construction.
@@ -373,7 +379,10 @@ impl Shape2 {
                 semi_axis_x: a,
                 semi_axis_y: b,
             } => 0.25 * PI * a * b * (a * a + b * b),
-            Self::Rectangle { width: b, height: h } => b * h * (b * b + h * h) / 12.0,
+            Self::Rectangle {
+                width: b,
+                height: h,
+            } => b * h * (b * b + h * h) / 12.0,
             Self::Polygon { vertices } => polygon_polar_moment_about_origin(vertices),
         }
     }
@@ -419,7 +428,7 @@ impl Shape2 {
         };
         let count = |len: f64, min: usize| -> Result<usize> {
             let n = (len / ds).round();
-            if !(n <= MAX_BOUNDARY_VERTICES as f64) {
+            if n.is_nan() || n > MAX_BOUNDARY_VERTICES as f64 {
                 return Err(too_fine());
             }
             Ok((n as usize).max(min))
@@ -483,7 +492,12 @@ fn arc_length_table(curve: impl Fn(f64) -> Vec2, m: usize) -> Vec<f64> {
 }
 
 /// Appends `n` points of `curve` at arc lengths `kP/n` (linear interpolation of the parameter in `table`).
-fn resample_equal_arc_length(curve: impl Fn(f64) -> Vec2, table: &[f64], n: usize, out: &mut Vec<Vec2>) {
+fn resample_equal_arc_length(
+    curve: impl Fn(f64) -> Vec2,
+    table: &[f64],
+    n: usize,
+    out: &mut Vec<Vec2>,
+) {
     let m = table.len() - 1;
     let total = table[m];
     out.reserve(n);
@@ -542,7 +556,11 @@ mod tests {
     fn rectangle_chain_starts_lower_left_and_is_ccw() {
         let s = Shape2::rectangle(4.0, 2.0).unwrap();
         let v = s.boundary_vertices(1.0).unwrap();
-        assert_eq!(v.len(), 12, "4+2+4+2 segments for a 4×2 rectangle at ds = 1");
+        assert_eq!(
+            v.len(),
+            12,
+            "4+2+4+2 segments for a 4×2 rectangle at ds = 1"
+        );
         assert_eq!(v[0], Vec2::new(-2.0, -1.0));
         assert_eq!(v[4], Vec2::new(2.0, -1.0));
         assert_eq!(v[6], Vec2::new(2.0, 1.0));
@@ -552,7 +570,14 @@ mod tests {
 
     #[test]
     fn minimum_vertex_counts() {
-        assert_eq!(Shape2::disk(1.0).unwrap().boundary_vertices(100.0).unwrap().len(), 3);
+        assert_eq!(
+            Shape2::disk(1.0)
+                .unwrap()
+                .boundary_vertices(100.0)
+                .unwrap()
+                .len(),
+            3
+        );
         assert_eq!(
             Shape2::rectangle(1.0, 1.0)
                 .unwrap()
@@ -578,7 +603,11 @@ mod tests {
         let Shape2::Polygon { vertices } = &s else {
             unreachable!()
         };
-        assert_eq!(vertices[0], Vec2::new(-2.0, -1.0), "first vertex kept first");
+        assert_eq!(
+            vertices[0],
+            Vec2::new(-2.0, -1.0),
+            "first vertex kept first"
+        );
     }
 
     #[test]
@@ -604,7 +633,11 @@ mod tests {
             Shape2::polygon(&bowtie),
             Err(RigidBodyError::DegenerateShape { .. })
         ));
-        let line = [Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(2.0, 0.0)];
+        let line = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(2.0, 0.0),
+        ];
         assert!(matches!(
             Shape2::polygon(&line),
             Err(RigidBodyError::DegenerateShape { .. })

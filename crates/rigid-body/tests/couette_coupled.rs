@@ -91,10 +91,16 @@ fn run(case: &Case) -> Outcome {
     let mut fluid = Solver::new(lattice, Bgk::new(case.tau).unwrap(), Guo).unwrap();
     fluid.set_threads(Threads::Serial);
     fluid
-        .add_boundary(Box::new(ZouHeWall::new(Edge::South, Vec2::new(-u_wall, 0.0))))
+        .add_boundary(Box::new(ZouHeWall::new(
+            Edge::South,
+            Vec2::new(-u_wall, 0.0),
+        )))
         .unwrap();
     fluid
-        .add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(u_wall, 0.0))))
+        .add_boundary(Box::new(ZouHeWall::new(
+            Edge::North,
+            Vec2::new(u_wall, 0.0),
+        )))
         .unwrap();
     fluid
         .initialize_equilibrium(|_, j| (1.0, Vec2::new(gamma_dot * (j as f64 - 0.5 * h), 0.0)))
@@ -108,16 +114,32 @@ fn run(case: &Case) -> Outcome {
         .build()
         .unwrap();
     let n = body.markers().len();
-    let shape = GridShape { nx, ny, periodic_x: true, periodic_y: false };
+    let shape = GridShape {
+        nx,
+        ny,
+        periodic_x: true,
+        periodic_y: false,
+    };
     let kernel = MlsExponential::default();
     let mut ibm = Ibm::new(
         kernel,
-        IbmConfig { scheme: DirectForcingScheme::HalfShift, iterations: 3, ..IbmConfig::default() },
+        IbmConfig {
+            scheme: DirectForcingScheme::HalfShift,
+            iterations: 3,
+            ..IbmConfig::default()
+        },
     )
     .unwrap();
     let probe = ProbeParams::new(nu).unwrap();
     let mut reactions = vec![Vec2::zeros(); n];
-    let mut elements = vec![Element { centroid: Pt2::origin(), normal: Vec2::zeros(), length: 1.0 }; n];
+    let mut elements = vec![
+        Element {
+            centroid: Pt2::origin(),
+            normal: Vec2::zeros(),
+            length: 1.0
+        };
+        n
+    ];
     let mut loads = vec![ElementLoad::default(); n];
     let mut element_forces = vec![Vec2::zeros(); n];
     let mut internal = InternalMomentumRate::new();
@@ -134,8 +156,16 @@ fn run(case: &Case) -> Outcome {
         {
             let (rho, u, force) = fluid.coupling_fields();
             let grid = GridView { shape, rho, u };
-            let mut adapter = RigidMarkers { body: &body, reactions: &mut reactions };
-            ibm.couple(&mut [&mut adapter], &grid, &mut GridForceMut { shape, force }).unwrap();
+            let mut adapter = RigidMarkers {
+                body: &body,
+                reactions: &mut reactions,
+            };
+            ibm.couple(
+                &mut [&mut adapter],
+                &grid,
+                &mut GridForceMut { shape, force },
+            )
+            .unwrap();
         }
         // 3: fluid step
         fluid.step().unwrap();
@@ -152,8 +182,16 @@ fn run(case: &Case) -> Outcome {
                 }
                 let (rho, u) = (fluid.density(), fluid.velocity());
                 let grid = GridView { shape, rho, u };
-                probe_loads_into(ibm.kernel(), &grid, &elements, None, &probe, body.centroid(), &mut loads)
-                    .unwrap();
+                probe_loads_into(
+                    ibm.kernel(),
+                    &grid,
+                    &elements,
+                    None,
+                    &probe,
+                    body.centroid(),
+                    &mut loads,
+                )
+                .unwrap();
                 for (f, ld) in element_forces.iter_mut().zip(&loads) {
                     *f = ld.force();
                 }
@@ -168,8 +206,14 @@ fn run(case: &Case) -> Outcome {
                 let c = body.centroid();
                 let (mut p, mut l_ang) = (Vec2::zeros(), 0.0);
                 let reach = case.radius + 1.0;
-                let (i0, i1) = ((c.x - reach).floor() as usize, (c.x + reach).ceil() as usize);
-                let (j0, j1) = ((c.y - reach).floor() as usize, (c.y + reach).ceil() as usize);
+                let (i0, i1) = (
+                    (c.x - reach).floor() as usize,
+                    (c.x + reach).ceil() as usize,
+                );
+                let (j0, j1) = (
+                    (c.y - reach).floor() as usize,
+                    (c.y + reach).ceil() as usize,
+                );
                 for j in j0..=j1 {
                     for i in i0..=i1 {
                         let r = Vec2::new(i as f64 - c.x, j as f64 - c.y);
@@ -234,9 +278,16 @@ fn check(case: &Case, label: &str, max_drift: f64) -> Outcome {
     );
     println!(
         "  ω/(−γ̇/2) every 100 steps: {:?}",
-        o.omega_history.iter().map(|w| (w * 1e4).round() / 1e4).collect::<Vec<_>>()
+        o.omega_history
+            .iter()
+            .map(|w| (w * 1e4).round() / 1e4)
+            .collect::<Vec<_>>()
     );
-    for (what, value) in [("time-mean", o.omega_mean), ("minimum", o.omega_min), ("maximum", o.omega_max)] {
+    for (what, value) in [
+        ("time-mean", o.omega_mean),
+        ("minimum", o.omega_min),
+        ("maximum", o.omega_max),
+    ] {
         assert!(
             (value - 1.0).abs() < 0.03,
             "{label}: {what} spin ω/(−γ̇/2) = {value} over the final window not within 3% of 1 \
@@ -278,18 +329,32 @@ fn free_cylinder_in_couette_spins_at_half_shear_rate_reaction_loads() {
 #[test]
 fn free_cylinder_in_couette_spins_at_half_shear_rate_probe_loads() {
     check(
-        &Case { radius: 4.0, width_over_d: 8.0, re_p: 0.1, tau: 1.0, viscous_times: 10.0, method: LoadMethod::Probe },
+        &Case {
+            radius: 4.0,
+            width_over_d: 8.0,
+            re_p: 0.1,
+            tau: 1.0,
+            viscous_times: 10.0,
+            method: LoadMethod::Probe,
+        },
         "CI probe",
         5e-3,
     );
 }
 
 #[test]
-#[ignore = "finer and longer: R = 8, D/W = 0.1, Re_p = 0.05, 12 viscous times (~25k steps on 321×161 nodes, about 1–2 min in release)"]
+#[ignore = "finer and longer: R = 7.5 (47 markers), D/W = 0.1, Re_p = 0.05, 12 viscous times (17k steps on 300×151 nodes); about 3-4 min in release on a shared 2-core machine"]
 fn free_cylinder_in_couette_fine() {
     for method in [LoadMethod::ReactionPlusInternal, LoadMethod::Probe] {
         check(
-            &Case { radius: 8.0, width_over_d: 10.0, re_p: 0.05, tau: 1.0, viscous_times: 12.0, method },
+            &Case {
+                radius: 7.5,
+                width_over_d: 10.0,
+                re_p: 0.05,
+                tau: 1.0,
+                viscous_times: 12.0,
+                method,
+            },
             "fine",
             5e-3,
         );

@@ -38,14 +38,29 @@ fn integrate_clears_the_accumulators_for_every_kind() {
         }),
     ];
     for kind in kinds {
-        let mut b = RigidBody2::builder(Shape2::disk(3.0).unwrap()).kind(kind).build().unwrap();
+        let mut b = RigidBody2::builder(Shape2::disk(3.0).unwrap())
+            .kind(kind)
+            .build()
+            .unwrap();
         b.add_force(Vec2::new(1.0, 2.0)).unwrap();
         b.add_torque(0.5).unwrap();
         assert_eq!(b.force(), Vec2::new(1.0, 2.0));
         let rep = b.integrate(1.0).unwrap();
-        assert_eq!((rep.force, rep.torque), (Vec2::new(1.0, 2.0), 0.5), "{kind:?}: report keeps the consumed load");
-        assert_eq!(b.force(), Vec2::zeros(), "{kind:?}: force not cleared by integrate()");
-        assert_eq!(b.torque(), 0.0, "{kind:?}: torque not cleared by integrate()");
+        assert_eq!(
+            (rep.force, rep.torque),
+            (Vec2::new(1.0, 2.0), 0.5),
+            "{kind:?}: report keeps the consumed load"
+        );
+        assert_eq!(
+            b.force(),
+            Vec2::zeros(),
+            "{kind:?}: force not cleared by integrate()"
+        );
+        assert_eq!(
+            b.torque(),
+            0.0,
+            "{kind:?}: torque not cleared by integrate()"
+        );
         assert_eq!(b.last_report(), Some(rep));
     }
     // A free body with no new load after a loaded step does not accelerate again (Euler: v stays v¹).
@@ -67,7 +82,9 @@ fn marker_forces_sum_to_force_and_torque_about_centroid() {
         let mut b = body(s);
         let c = b.centroid();
         let n = b.markers().len();
-        let f: Vec<Vec2> = (0..n).map(|l| Vec2::new((l as f64).sin(), (0.3 * l as f64).cos())).collect();
+        let f: Vec<Vec2> = (0..n)
+            .map(|l| Vec2::new((l as f64).sin(), (0.3 * l as f64).cos()))
+            .collect();
         let (mut fe, mut me) = (Vec2::zeros(), 0.0);
         for (x, fl) in b.marker_positions().iter().zip(&f) {
             fe += fl;
@@ -82,7 +99,11 @@ fn marker_forces_sum_to_force_and_torque_about_centroid() {
         let fv = vec![Vec2::new(0.0, 1.0); n];
         b.accumulate_vertex_forces(&fv).unwrap();
         let mv: f64 = b.vertex_positions().iter().map(|x| x.x - c.x).sum();
-        assert!((b.torque() - mv).abs() < 1e-9, "vertex torque {} vs Σ(x−c)×f {mv}", b.torque());
+        assert!(
+            (b.torque() - mv).abs() < 1e-9,
+            "vertex torque {} vs Σ(x−c)×f {mv}",
+            b.torque()
+        );
     }
 }
 
@@ -100,21 +121,45 @@ fn symmetric_loads_give_no_torque() {
             .map(|(n, ds)| -p * n * *ds)
             .collect();
         b.accumulate_marker_forces(&f).unwrap();
-        assert!(b.force().norm() < 1e-12, "{name}: uniform pressure net force {}", b.force().norm());
-        assert!(b.torque().abs() < 1e-11, "{name}: uniform pressure torque {}", b.torque());
+        assert!(
+            b.force().norm() < 1e-12,
+            "{name}: uniform pressure net force {}",
+            b.force().norm()
+        );
+        assert!(
+            b.torque().abs() < 1e-11,
+            "{name}: uniform pressure torque {}",
+            b.torque()
+        );
         // A uniform force density on a centrally symmetric chain: F = N f, M = 0.
         b.clear_loads();
         let g = vec![Vec2::new(0.2, -0.5); b.markers().len()];
         b.accumulate_marker_forces(&g).unwrap();
-        assert!(b.torque().abs() < 1e-10, "{name}: uniform marker force gave torque {}", b.torque());
+        assert!(
+            b.torque().abs() < 1e-10,
+            "{name}: uniform marker force gave torque {}",
+            b.torque()
+        );
         // Tangential traction τ t_l ds_l gives exactly M = τ Σ r_l × (x_{l+1} − x_l) = 2 τ A_chain.
         b.clear_loads();
         let tau = 0.01;
-        let fv: Vec<Vec2> = b.marker_normals().iter().zip(b.marker_weights()).map(|(n, ds)| tau * Vec2::new(-n.y, n.x) * *ds).collect();
+        let fv: Vec<Vec2> = b
+            .marker_normals()
+            .iter()
+            .zip(b.marker_weights())
+            .map(|(n, ds)| tau * Vec2::new(-n.y, n.x) * *ds)
+            .collect();
         b.accumulate_marker_forces(&fv).unwrap();
         let bv = b.markers().body_vertices();
-        let a2: f64 = (0..bv.len()).map(|k| bv[k].perp(&bv[(k + 1) % bv.len()])).sum();
-        assert!((b.torque() - tau * a2).abs() < 1e-12 * a2, "{name}: shear couple {} vs 2τA = {}", b.torque(), tau * a2);
+        let a2: f64 = (0..bv.len())
+            .map(|k| bv[k].perp(&bv[(k + 1) % bv.len()]))
+            .sum();
+        assert!(
+            (b.torque() - tau * a2).abs() < 1e-12 * a2,
+            "{name}: shear couple {} vs 2τA = {}",
+            b.torque(),
+            tau * a2
+        );
     }
 }
 
@@ -127,30 +172,53 @@ fn bad_loads_are_typed_errors_and_change_nothing() {
     f[3].y = f64::NAN;
     assert!(matches!(
         b.accumulate_marker_forces(&f),
-        Err(RigidBodyError::NonFiniteLoad { what: "marker force", index: Some(3), .. })
+        Err(RigidBodyError::NonFiniteLoad {
+            what: "marker force",
+            index: Some(3),
+            ..
+        })
     ));
     assert!(matches!(
         b.accumulate_marker_forces(&f[..n - 1]),
         Err(RigidBodyError::LengthMismatch { expected, found, .. }) if expected == n && found == n - 1
     ));
-    assert!(matches!(b.add_torque(f64::INFINITY), Err(RigidBodyError::NonFiniteLoad { what: "torque", .. })));
-    assert!(matches!(b.add_force(Vec2::new(f64::NAN, 0.0)), Err(RigidBodyError::NonFiniteLoad { what: "force", .. })));
+    assert!(matches!(
+        b.add_torque(f64::INFINITY),
+        Err(RigidBodyError::NonFiniteLoad { what: "torque", .. })
+    ));
+    assert!(matches!(
+        b.add_force(Vec2::new(f64::NAN, 0.0)),
+        Err(RigidBodyError::NonFiniteLoad { what: "force", .. })
+    ));
     // Overflowing sum of finite forces is caught too.
     let big = vec![Vec2::new(f64::MAX, 0.0); n];
-    assert!(matches!(b.accumulate_marker_forces(&big), Err(RigidBodyError::NonFiniteLoad { .. })));
-    assert_eq!(b.force(), Vec2::new(1.0, 0.0), "a rejected load modified the accumulator");
+    assert!(matches!(
+        b.accumulate_marker_forces(&big),
+        Err(RigidBodyError::NonFiniteLoad { .. })
+    ));
+    assert_eq!(
+        b.force(),
+        Vec2::new(1.0, 0.0),
+        "a rejected load modified the accumulator"
+    );
     assert_eq!(b.torque(), 0.0);
     // Invalid dt: nothing happens.
     let snapshot = b.clone();
     for dt in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(b.integrate(dt), Err(RigidBodyError::InvalidParameter { name: "dt", .. })));
+        assert!(matches!(
+            b.integrate(dt),
+            Err(RigidBodyError::InvalidParameter { name: "dt", .. })
+        ));
     }
     assert_eq!(b, snapshot);
     // An update that overflows is rejected without committing.
     b.clear_loads();
     b.add_force(Vec2::new(f64::MAX, 0.0)).unwrap();
     let snapshot = b.clone();
-    assert!(matches!(b.integrate(1e300), Err(RigidBodyError::NonFiniteState { .. })));
+    assert!(matches!(
+        b.integrate(1e300),
+        Err(RigidBodyError::NonFiniteState { .. })
+    ));
     assert_eq!(b, snapshot, "failed integrate changed the body");
 }
 
@@ -163,7 +231,11 @@ fn fixed_body_never_moves() {
         .kind(BodyKind::Fixed)
         .build()
         .unwrap();
-    assert_eq!((b.velocity(), b.omega()), (Vec2::zeros(), 0.0), "fixed body got an initial velocity");
+    assert_eq!(
+        (b.velocity(), b.omega()),
+        (Vec2::zeros(), 0.0),
+        "fixed body got an initial velocity"
+    );
     let x0 = b.marker_positions().to_vec();
     for _ in 0..100 {
         b.add_force(Vec2::new(3.0, -7.0)).unwrap();
@@ -174,8 +246,13 @@ fn fixed_body_never_moves() {
     assert_eq!(b.angle(), 0.0);
     assert_eq!(b.marker_positions(), &x0[..]);
     assert!(b.marker_velocities().iter().all(|u| *u == Vec2::zeros()));
-    b.set_state(Pt2::new(6.0, 1.0), 0.0, Vec2::new(1.0, 0.0), 1.0).unwrap();
-    assert_eq!((b.velocity(), b.omega()), (Vec2::zeros(), 0.0), "set_state gave a fixed body a velocity");
+    b.set_state(Pt2::new(6.0, 1.0), 0.0, Vec2::new(1.0, 0.0), 1.0)
+        .unwrap();
+    assert_eq!(
+        (b.velocity(), b.omega()),
+        (Vec2::zeros(), 0.0),
+        "set_state gave a fixed body a velocity"
+    );
 }
 
 #[test]
@@ -184,10 +261,17 @@ fn prescribed_motion_follows_the_trajectory() {
     let mut b = RigidBody2::builder(Shape2::disk(3.0).unwrap())
         .centroid(Pt2::new(10.0, 10.0))
         .angle(0.2)
-        .kind(BodyKind::Prescribed(Trajectory::Harmonic { amplitude: amp, angle_amplitude: th_amp, angular_frequency: w }))
+        .kind(BodyKind::Prescribed(Trajectory::Harmonic {
+            amplitude: amp,
+            angle_amplitude: th_amp,
+            angular_frequency: w,
+        }))
         .build()
         .unwrap();
-    assert!((b.velocity() - amp * w).norm() < 1e-15, "initial prescribed velocity");
+    assert!(
+        (b.velocity() - amp * w).norm() < 1e-15,
+        "initial prescribed velocity"
+    );
     for _ in 0..37 {
         b.add_force(Vec2::new(100.0, 0.0)).unwrap(); // ignored
         b.integrate(0.5).unwrap();
@@ -203,7 +287,10 @@ fn prescribed_motion_follows_the_trajectory() {
 #[test]
 fn marker_velocity_is_time_derivative_of_marker_position() {
     // Central difference of the positions of a prescribed body against the stored v + ω × r (independent route).
-    let tr = Trajectory::Steady { velocity: Vec2::new(0.3, -0.2), omega: 0.05 };
+    let tr = Trajectory::Steady {
+        velocity: Vec2::new(0.3, -0.2),
+        omega: 0.05,
+    };
     let mut b = RigidBody2::builder(Shape2::ellipse(4.0, 2.0).unwrap())
         .centroid(Pt2::new(1.0, 2.0))
         .angle(0.7)
@@ -223,7 +310,10 @@ fn marker_velocity_is_time_derivative_of_marker_position() {
         .zip(&u)
         .map(|((p, m), u)| ((p - m) / (2.0 * h) - u).norm())
         .fold(0.0, f64::max);
-    assert!(err < 1e-8, "marker velocity differs from d/dt of marker position by {err} (central difference, O(h²))");
+    assert!(
+        err < 1e-8,
+        "marker velocity differs from d/dt of marker position by {err} (central difference, O(h²))"
+    );
 }
 
 proptest! {
@@ -267,23 +357,54 @@ fn rigid_body_approximation_subtracts_internal_fluid_mass() {
     let mut b = b;
     b.add_force(Vec2::new(1.0, 0.0)).unwrap();
     b.integrate(1.0).unwrap();
-    assert!((b.velocity().x - 1.0 / (b.mass() * factor)).abs() < 1e-12, "a = F/(m(1 − ρ_f/ρ_p))");
+    assert!(
+        (b.velocity().x - 1.0 / (b.mass() * factor)).abs() < 1e-12,
+        "a = F/(m(1 − ρ_f/ρ_p))"
+    );
     // Neutrally buoyant: singular, rejected with the effective mass named.
     let e = RigidBody2::builder(shape)
         .density(1.0)
         .internal_fluid(InternalFluid::RigidBodyApproximation { fluid_density: 1.0 })
         .build()
         .unwrap_err();
-    assert!(matches!(e, RigidBodyError::NonPositiveMass { what, value } if what.starts_with("effective") && value == 0.0), "{e}");
+    assert!(
+        matches!(e, RigidBodyError::NonPositiveMass { what, value } if what.starts_with("effective") && value == 0.0),
+        "{e}"
+    );
 }
 
 #[test]
 fn internal_momentum_rate_is_a_backward_difference() {
     let mut r = InternalMomentumRate::new();
-    assert_eq!(r.update(Vec2::new(1.0, 2.0), 3.0, 0.5).unwrap(), (Vec2::zeros(), 0.0));
+    assert_eq!(
+        r.update(Vec2::new(1.0, 2.0), 3.0, 0.5).unwrap(),
+        (Vec2::zeros(), 0.0)
+    );
     let (dp, dl) = r.update(Vec2::new(2.0, 1.0), 4.0, 0.5).unwrap();
     assert_eq!((dp, dl), (Vec2::new(2.0, -2.0), 2.0));
     assert!(r.update(Vec2::new(f64::NAN, 0.0), 0.0, 1.0).is_err());
     assert!(r.update(Vec2::zeros(), 0.0, 0.0).is_err());
     let _ = LoadExtrapolation::Linear;
+}
+
+#[cfg(feature = "serde")]
+#[test]
+fn checkpoint_round_trip_continues_identically() {
+    let mut a = body(Shape2::rectangle(20.0, 5.0).unwrap());
+    for _ in 0..3 {
+        a.add_force(Vec2::new(1e-3, 2e-4)).unwrap();
+        a.add_torque(1e-3).unwrap();
+        a.integrate(1.0).unwrap();
+    }
+    a.add_force(Vec2::new(5e-4, 0.0)).unwrap(); // pending load is part of the state
+    let json = serde_json::to_string(&a).unwrap();
+    let mut b: RigidBody2 = serde_json::from_str(&json).unwrap();
+    assert_eq!(a, b, "round trip changed the body");
+    for _ in 0..5 {
+        for x in [&mut a, &mut b] {
+            x.add_torque(-2e-3).unwrap();
+            x.integrate(1.0).unwrap();
+        }
+    }
+    assert_eq!(a, b, "restored body diverged (history not checkpointed?)");
 }

@@ -66,8 +66,16 @@ fn constant_force_and_torque_bdf2_is_second_order() {
         .collect();
     for e in &errs {
         // Velocity and spin are exact for constant loads (BDF2 is exact on linear functions).
-        assert!(e[3] < 1e-12, "BDF2 velocity error {} not exact (constant force)", e[3]);
-        assert!(e[4] < 1e-12, "BDF2 spin error {} not exact (constant torque)", e[4]);
+        assert!(
+            e[3] < 1e-12,
+            "BDF2 velocity error {} not exact (constant force)",
+            e[3]
+        );
+        assert!(
+            e[4] < 1e-12,
+            "BDF2 spin error {} not exact (constant torque)",
+            e[4]
+        );
     }
     for (k, name) in [(0, "centroid"), (1, "angle"), (2, "marker")] {
         let series: Vec<f64> = errs.iter().map(|e| e[k]).collect();
@@ -179,9 +187,24 @@ fn oscillator_error(integrator: Integrator, extrapolation: LoadExtrapolation, n:
 #[test]
 fn old_level_load_needs_extrapolation_for_second_order() {
     let cases = [
-        (Integrator::Bdf2, LoadExtrapolation::Linear, 2.0, "BDF2 + linear extrapolation"),
-        (Integrator::Bdf2, LoadExtrapolation::None, 1.0, "BDF2, load as new-level (seed eq. 19)"),
-        (Integrator::SymplecticEuler, LoadExtrapolation::None, 1.0, "symplectic Euler"),
+        (
+            Integrator::Bdf2,
+            LoadExtrapolation::Linear,
+            2.0,
+            "BDF2 + linear extrapolation",
+        ),
+        (
+            Integrator::Bdf2,
+            LoadExtrapolation::None,
+            1.0,
+            "BDF2, load as new-level (seed eq. 19)",
+        ),
+        (
+            Integrator::SymplecticEuler,
+            LoadExtrapolation::None,
+            1.0,
+            "symplectic Euler",
+        ),
     ];
     let steps = [400, 800, 1600, 3200];
     for (integ, ext, expected, name) in cases {
@@ -209,7 +232,8 @@ fn start_up_is_bdf1_then_bdf2() {
     // A change of step restarts with BDF1 (constant-step BDF2).
     assert_eq!(b.integrate(0.05).unwrap().scheme, StepScheme::Bdf1Startup);
     assert_eq!(b.integrate(0.05).unwrap().scheme, StepScheme::Bdf2);
-    b.set_state(Pt2::new(0.0, 0.0), 0.0, Vec2::zeros(), 0.0).unwrap();
+    b.set_state(Pt2::new(0.0, 0.0), 0.0, Vec2::zeros(), 0.0)
+        .unwrap();
     assert_eq!(b.integrate(0.05).unwrap().scheme, StepScheme::Bdf1Startup);
     b.reset_history();
     assert_eq!(b.integrate(0.05).unwrap().scheme, StepScheme::Bdf1Startup);

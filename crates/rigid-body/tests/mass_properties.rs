@@ -13,14 +13,33 @@ fn disk_ellipse_rectangle_match_closed_forms() {
     let rho = 1.1;
     let (r, a, b, w, h) = (3.5, 4.0, 1.5, 2.0, 0.5);
     let cases = [
-        (Shape2::disk(r).unwrap(), PI * r * r, 0.5 * r * r, "disk m R²/2"),
-        (Shape2::ellipse(a, b).unwrap(), PI * a * b, 0.25 * (a * a + b * b), "ellipse m(a²+b²)/4"),
-        (Shape2::rectangle(w, h).unwrap(), w * h, (w * w + h * h) / 12.0, "rectangle m(b²+h²)/12"),
+        (
+            Shape2::disk(r).unwrap(),
+            PI * r * r,
+            0.5 * r * r,
+            "disk m R²/2",
+        ),
+        (
+            Shape2::ellipse(a, b).unwrap(),
+            PI * a * b,
+            0.25 * (a * a + b * b),
+            "ellipse m(a²+b²)/4",
+        ),
+        (
+            Shape2::rectangle(w, h).unwrap(),
+            w * h,
+            (w * w + h * h) / 12.0,
+            "rectangle m(b²+h²)/12",
+        ),
     ];
     for (shape, area, i_over_m, name) in cases {
         let body = RigidBody2::builder(shape).density(rho).build().unwrap();
         let m = rho * area;
-        assert!(rel(body.mass(), m) < 1e-14, "{name}: mass {} vs ρA = {m}", body.mass());
+        assert!(
+            rel(body.mass(), m) < 1e-14,
+            "{name}: mass {} vs ρA = {m}",
+            body.mass()
+        );
         assert!(
             rel(body.inertia(), m * i_over_m) < 1e-14,
             "{name}: inertia {} vs closed form {}",
@@ -48,8 +67,16 @@ fn ellipse_inertia_matches_polar_quadrature() {
         4000,
     );
     let s = Shape2::ellipse(a, b).unwrap();
-    assert!(rel(s.area(), area) < 1e-12, "ellipse area {} vs quadrature {area}", s.area());
-    assert!(rel(s.polar_moment(), j) < 1e-12, "ellipse J {} vs quadrature {j}", s.polar_moment());
+    assert!(
+        rel(s.area(), area) < 1e-12,
+        "ellipse area {} vs quadrature {area}",
+        s.area()
+    );
+    assert!(
+        rel(s.polar_moment(), j) < 1e-12,
+        "ellipse J {} vs quadrature {j}",
+        s.polar_moment()
+    );
 }
 
 #[test]
@@ -65,7 +92,11 @@ fn polygon_formula_reproduces_rectangle_and_regular_ngon() {
     let (poly, c) = Shape2::polygon(&corners).unwrap();
     assert!((c - Vec2::new(11.0, 5.75)).norm() < 1e-13, "centroid {c:?}");
     let j_rect = w * h * (w * w + h * h) / 12.0;
-    assert!(rel(poly.polar_moment(), j_rect) < 1e-12, "polygon J {} vs bh(b²+h²)/12 = {j_rect}", poly.polar_moment());
+    assert!(
+        rel(poly.polar_moment(), j_rect) < 1e-12,
+        "polygon J {} vs bh(b²+h²)/12 = {j_rect}",
+        poly.polar_moment()
+    );
 
     // Regular n-gon of circumradius R: J = n R⁴ sin φ (2 + cos φ)/12, φ = 2π/n; → πR⁴/2 as n → ∞.
     let r = 2.0;
@@ -80,12 +111,19 @@ fn polygon_formula_reproduces_rectangle_and_regular_ngon() {
         let (p, _) = Shape2::polygon(&v).unwrap();
         let phi = 2.0 * PI / n as f64;
         let exact = n as f64 * r.powi(4) * phi.sin() * (2.0 + phi.cos()) / 12.0;
-        assert!(rel(p.polar_moment(), exact) < 1e-12, "n-gon J {} vs {exact}", p.polar_moment());
+        assert!(
+            rel(p.polar_moment(), exact) < 1e-12,
+            "n-gon J {} vs {exact}",
+            p.polar_moment()
+        );
         errs.push(rel(p.polar_moment(), 0.5 * PI * r.powi(4)));
     }
     let orders: Vec<f64> = errs.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
     for o in &orders {
-        assert!((o - 2.0).abs() < 0.05, "n-gon → disk inertia order {o} not 2 (errors {errs:?})");
+        assert!(
+            (o - 2.0).abs() < 0.05,
+            "n-gon → disk inertia order {o} not 2 (errors {errs:?})"
+        );
     }
 }
 
@@ -107,33 +145,52 @@ fn l_shape_uses_parallel_axis_about_its_centroid() {
     let j = j1 + a1 * (c1 - cc).norm_squared() + j2 + a2 * (c2 - cc).norm_squared();
     assert!((c - cc).norm() < 1e-14, "L centroid {c:?} vs {cc:?}");
     assert!(rel(s.area(), 5.0) < 1e-14);
-    assert!(rel(s.polar_moment(), j) < 1e-13, "L-shape J {} vs parallel-axis {j}", s.polar_moment());
+    assert!(
+        rel(s.polar_moment(), j) < 1e-13,
+        "L-shape J {} vs parallel-axis {j}",
+        s.polar_moment()
+    );
 }
 
 #[test]
 fn non_positive_mass_or_inertia_is_a_typed_error() {
     let s = Shape2::disk(1.0).unwrap();
     assert!(matches!(
-        RigidBody2::builder(s.clone()).mass_properties(0.0, 1.0).build(),
+        RigidBody2::builder(s.clone())
+            .mass_properties(0.0, 1.0)
+            .build(),
         Err(RigidBodyError::NonPositiveMass { what: "mass", .. })
     ));
     assert!(matches!(
-        RigidBody2::builder(s.clone()).mass_properties(1.0, -1.0).build(),
+        RigidBody2::builder(s.clone())
+            .mass_properties(1.0, -1.0)
+            .build(),
         Err(RigidBodyError::NonPositiveInertia { .. })
     ));
     assert!(matches!(
-        RigidBody2::builder(s.clone()).mass_properties(f64::NAN, 1.0).build(),
+        RigidBody2::builder(s.clone())
+            .mass_properties(f64::NAN, 1.0)
+            .build(),
         Err(RigidBodyError::NonPositiveMass { .. })
     ));
     assert!(matches!(
         RigidBody2::builder(s.clone()).density(-1.1).build(),
-        Err(RigidBodyError::InvalidParameter { name: "density", .. })
+        Err(RigidBodyError::InvalidParameter {
+            name: "density",
+            ..
+        })
     ));
     assert!(matches!(
         MassProperties::from_shape(&s, 0.0),
-        Err(RigidBodyError::InvalidParameter { name: "density", .. })
+        Err(RigidBodyError::InvalidParameter {
+            name: "density",
+            ..
+        })
     ));
-    let explicit = RigidBody2::builder(s).mass_properties(2.0, 3.0).build().unwrap();
+    let explicit = RigidBody2::builder(s)
+        .mass_properties(2.0, 3.0)
+        .build()
+        .unwrap();
     assert_eq!((explicit.mass(), explicit.inertia()), (2.0, 3.0));
     assert!(rel(explicit.density(), 2.0 / PI) < 1e-14);
 }
