@@ -56,7 +56,7 @@ fn kinetics(c: &mut Criterion) {
 
 /// Cost of one counter-based draw (seek to (stream, step) + one u64), the floor of a kinetic ligand step.
 fn counter_draw(c: &mut Criterion) {
-    let mut rng = CounterRng::new(42);
+    let rng = CounterRng::new(42);
     let mut step = 0u64;
     c.bench_function("counter_draw", |b| {
         b.iter(|| {

@@ -122,7 +122,7 @@ pub fn ligands_from_density(
             }
         }
         LigandPattern::Random { seed } => {
-            let mut rng = CounterRng::new(seed);
+            let rng = CounterRng::new(seed);
             for e in elements {
                 if rng.uniform(PATTERN_STREAM_BASE.wrapping_add(e as u64), 0) < rho_l {
                     out.push(Ligand {

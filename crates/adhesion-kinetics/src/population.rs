@@ -434,7 +434,7 @@ impl<R: RateLaw> BondPopulation<R> {
         } = *input;
         let sigma = self.spring.sigma;
         let limit = self.options.max_k_dt;
-        let mut rng = CounterRng::new(self.state.seed);
+        let rng = CounterRng::new(self.state.seed);
         for (i, (l, b)) in self.ligands.iter().zip(&self.state.bonds).enumerate() {
             match (*b, &self.mode) {
                 (BondState::Free, KineticsMode::Permanent) => {

@@ -19,7 +19,7 @@
 //! Streams with the top bit set (`id ≥ 2⁶³`) are reserved for the seeded random ligand pattern
 //! ([`crate::LigandPattern::Random`]), so kinetics draws (ids below 2⁶³ in practice) never reuse them.
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 /// Number of 32-bit ChaCha words consumed per (ligand, step): one `u64`.
@@ -37,32 +37,96 @@ pub fn unit_interval(word: u64) -> f64 {
 
 /// A seekable view of the ChaCha8 key `seed`: draws for any `(stream, step)` in any order.
 ///
-/// Holds no state that matters between calls (seeking resets the position), so it can be recreated from the
-/// seed at any time. Creating one costs a key expansion of 32 bytes, no heap allocation.
-#[derive(Clone, Debug)]
+/// The key is `ChaCha8Rng::seed_from_u64(seed).get_seed()`. A draw computes the single 64-byte ChaCha8 block
+/// that holds the word (block `step / 8` of stream `stream`, words `2(step mod 8)` and `2(step mod 8) + 1`,
+/// low word first), with the 8-round ChaCha function (Bernstein 2008; state layout: 4 constant words, 8 key
+/// words, 64-bit block counter, 64-bit stream id). That is a quarter of the work of seeking a
+/// [`ChaCha8Rng`], which always refills four blocks; the tests check that the words are bitwise those of
+/// `ChaCha8Rng` with `set_stream(stream)` and `set_word_pos(2·step)`, including the golden values of
+/// `deps.md`. Holds only the key: no state between calls, `Copy`, no heap.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CounterRng {
-    rng: ChaCha8Rng,
+    key: [u32; 8],
+}
+
+/// "expand 32-byte k".
+const CHACHA_CONSTANTS: [u32; 4] = [0x6170_7865, 0x3320_646e, 0x7962_2d32, 0x6b20_6574];
+
+#[inline(always)]
+fn quarter_round(x: &mut [u32; 16], a: usize, b: usize, c: usize, d: usize) {
+    x[a] = x[a].wrapping_add(x[b]);
+    x[d] = (x[d] ^ x[a]).rotate_left(16);
+    x[c] = x[c].wrapping_add(x[d]);
+    x[b] = (x[b] ^ x[c]).rotate_left(12);
+    x[a] = x[a].wrapping_add(x[b]);
+    x[d] = (x[d] ^ x[a]).rotate_left(8);
+    x[c] = x[c].wrapping_add(x[d]);
+    x[b] = (x[b] ^ x[c]).rotate_left(7);
 }
 
 impl CounterRng {
     /// Generator keyed by `ChaCha8Rng::seed_from_u64(seed)`.
     pub fn new(seed: u64) -> Self {
-        Self {
-            rng: ChaCha8Rng::seed_from_u64(seed),
+        let bytes = ChaCha8Rng::seed_from_u64(seed).get_seed();
+        let mut key = [0u32; 8];
+        for (k, chunk) in key.iter_mut().zip(bytes.chunks_exact(4)) {
+            *k = u32::from_le_bytes([chunk[0], chunk[1], chunk[2], chunk[3]]);
         }
+        Self { key }
     }
 
-    /// The 64-bit word for `(stream, step)`: the `step`-th `next_u64()` of stream `stream`.
+    /// ChaCha8 output block `block` of stream `stream` (16 words).
     #[inline]
-    pub fn word(&mut self, stream: u64, step: u64) -> u64 {
-        self.rng.set_stream(stream);
-        self.rng.set_word_pos(u128::from(step) * WORDS_PER_STEP);
-        self.rng.next_u64()
+    fn block(&self, stream: u64, block: u64) -> [u32; 16] {
+        let k = &self.key;
+        let input = [
+            CHACHA_CONSTANTS[0],
+            CHACHA_CONSTANTS[1],
+            CHACHA_CONSTANTS[2],
+            CHACHA_CONSTANTS[3],
+            k[0],
+            k[1],
+            k[2],
+            k[3],
+            k[4],
+            k[5],
+            k[6],
+            k[7],
+            block as u32,
+            (block >> 32) as u32,
+            stream as u32,
+            (stream >> 32) as u32,
+        ];
+        let mut x = input;
+        for _ in 0..4 {
+            // One double round: columns, then diagonals.
+            quarter_round(&mut x, 0, 4, 8, 12);
+            quarter_round(&mut x, 1, 5, 9, 13);
+            quarter_round(&mut x, 2, 6, 10, 14);
+            quarter_round(&mut x, 3, 7, 11, 15);
+            quarter_round(&mut x, 0, 5, 10, 15);
+            quarter_round(&mut x, 1, 6, 11, 12);
+            quarter_round(&mut x, 2, 7, 8, 13);
+            quarter_round(&mut x, 3, 4, 9, 14);
+        }
+        for (o, i) in x.iter_mut().zip(input) {
+            *o = o.wrapping_add(i);
+        }
+        x
+    }
+
+    /// The 64-bit word for `(stream, step)`: the `step`-th `next_u64()` of `ChaCha8Rng` stream `stream`.
+    #[inline]
+    pub fn word(&self, stream: u64, step: u64) -> u64 {
+        let words_per_block = (16 / WORDS_PER_STEP) as u64;
+        let b = self.block(stream, step / words_per_block);
+        let i = (step % words_per_block) as usize * WORDS_PER_STEP as usize;
+        u64::from(b[i]) | (u64::from(b[i + 1]) << 32)
     }
 
     /// Uniform variate in `[0, 1)` for `(stream, step)`: [`unit_interval`] of [`CounterRng::word`].
     #[inline]
-    pub fn uniform(&mut self, stream: u64, step: u64) -> f64 {
+    pub fn uniform(&self, stream: u64, step: u64) -> f64 {
         unit_interval(self.word(stream, step))
     }
 }
@@ -70,6 +134,7 @@ impl CounterRng {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::Rng;
 
     /// Golden values from /work/shared/deps.md: ChaCha8, seed 42, stream 7, first three u64 outputs.
     const GOLDEN: [u64; 3] = [
@@ -89,7 +154,7 @@ mod tests {
                 "sequential ChaCha8 output {i} differs from deps.md golden value"
             );
         }
-        let mut c = CounterRng::new(42);
+        let c = CounterRng::new(42);
         // Seeked in reverse order: the counter scheme must give the same words.
         for (i, g) in GOLDEN.iter().enumerate().rev() {
             assert_eq!(
@@ -105,12 +170,37 @@ mod tests {
         let mut seq = ChaCha8Rng::seed_from_u64(2024);
         seq.set_stream(123);
         let words: Vec<u64> = (0..300).map(|_| seq.next_u64()).collect();
-        let mut c = CounterRng::new(2024);
+        let c = CounterRng::new(2024);
         // Interleave another stream to show no state leaks between calls.
         for step in (0..300u64).rev().step_by(7).chain((0..300).step_by(3)) {
             let _ = c.word(5, step + 1);
             assert_eq!(c.word(123, step), words[step as usize], "step {step}");
         }
+    }
+
+    #[test]
+    fn single_block_words_equal_seeked_chacha8rng_for_random_triples() {
+        // Reference: rand_chacha's ChaCha8Rng seeked with set_stream / set_word_pos(2·step).
+        let mut meta = ChaCha8Rng::seed_from_u64(1);
+        for _ in 0..2000 {
+            let seed = meta.next_u64();
+            let stream = meta.next_u64() >> (meta.next_u32() % 64);
+            let step = meta.next_u64() >> (meta.next_u32() % 64);
+            let mut r = ChaCha8Rng::seed_from_u64(seed);
+            r.set_stream(stream);
+            r.set_word_pos(u128::from(step) * WORDS_PER_STEP);
+            let expected = r.next_u64();
+            assert_eq!(
+                CounterRng::new(seed).word(stream, step),
+                expected,
+                "seed {seed} stream {stream} step {step}"
+            );
+        }
+        // The last step of the 64-bit block counter range.
+        let mut r = ChaCha8Rng::seed_from_u64(3);
+        r.set_stream(u64::MAX);
+        r.set_word_pos(u128::from(u64::MAX) * WORDS_PER_STEP);
+        assert_eq!(CounterRng::new(3).word(u64::MAX, u64::MAX), r.next_u64());
     }
 
     #[test]
