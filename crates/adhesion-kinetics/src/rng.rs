@@ -12,12 +12,15 @@
 //! thread count, and what lets a restored checkpoint continue identically: there is no generator state to
 //! save, only the seed.
 //!
+//! [`CounterRng`] computes just the ChaCha8 block that holds the word (about 30 ns a draw here), bitwise equal to
+//! seeking a `ChaCha8Rng` (tested), instead of the four blocks a `ChaCha8Rng` refills after every seek.
+//!
 //! The uniform variate is `u = (w >> 11) · 2⁻⁵³ ∈ [0, 1)`: the top 53 bits of the word, exact in `f64`,
 //! written out here rather than taken from a library distribution so that the mapping is portable and
 //! documented. An event of probability `P` happens when `u < P`, so `P = 0` never fires and `P = 1` always does.
 //!
 //! Streams with the top bit set (`id ≥ 2⁶³`) are reserved for the seeded random ligand pattern
-//! ([`crate::LigandPattern::Random`]), so kinetics draws (ids below 2⁶³ in practice) never reuse them.
+//! ([`crate::LigandPattern::Random`]), so kinetics draws (ligand ids must be below 2⁶³, checked by [`crate::BondPopulation::new`]) never reuse them.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
