@@ -275,3 +275,74 @@ fn dembo_lifetime_falls_with_force_for_slip_grows_for_catch_and_is_flat_for_idea
         }
     }
 }
+
+/// The discrete mean lifetime Δt/P_r converges to the continuous 1/k_r at first order in Δt, with leading
+/// error k_rΔt/2 (the bound quoted in `KineticsOptions::max_k_dt`). Measured over three time steps,
+/// k_rΔt = 0.2, 0.1, 0.05, with 10⁵ bonds each.
+#[test]
+fn mean_lifetime_converges_to_one_over_k_r_at_first_order_in_dt() {
+    use adhesion_kinetics::{ConstantRates, KineticsOptions};
+    let k_r = 0.05;
+    let n = 100_000;
+    let spring = BondSpring::with_half_rest_length(1.0, 25.0).unwrap();
+    let wall = Substrate::bottom(0.0).unwrap();
+    let v = flat_chain(n, 12.5);
+    let mut errs = Vec::new();
+    // Same seed for all Δt (common random numbers): the errors are positively correlated, so the
+    // independent-sample σ used below for the order is conservative.
+    for &dt in &[4.0, 2.0, 1.0] {
+        let law = ConstantRates::new(0.0, k_r).unwrap();
+        let mut pop = BondPopulation::new(
+            KineticsMode::Kinetic(law),
+            spring,
+            vertex_ligands(n),
+            n,
+            500,
+        )
+        .unwrap()
+        .with_options(KineticsOptions { max_k_dt: 0.25 })
+        .unwrap();
+        pop.bind_in_range(&v, &wall).unwrap();
+        let mut life = Vec::with_capacity(n);
+        let mut step = 0;
+        while pop.n_bound() > 0 {
+            pop.update(step, dt, &v, &wall).unwrap();
+            step += 1;
+            life.extend(pop.last_events().iter().filter_map(|e| e.lifetime()));
+        }
+        let (mean, se) = mean_se(&life);
+        // Relative error against 1/k_r and its standard error.
+        let (e, se_e) = (mean * k_r - 1.0, se * k_r);
+        let leading = 0.5 * k_r * dt;
+        let exact = k_r * dt / (1.0 - f64::exp(-k_r * dt)) - 1.0;
+        eprintln!(
+            "k_rΔt = {}: relative error {e:.4} ± {se_e:.4} (exact {exact:.4}, k_rΔt/2 = {leading:.4})",
+            k_r * dt
+        );
+        assert!(
+            (e - exact).abs() < 4.0 * se_e,
+            "k_rΔt = {}: relative lifetime error {e} vs k_rΔt/(1 − e^(−k_rΔt)) − 1 = {exact}: |dev| > 4σ = {}",
+            k_r * dt,
+            4.0 * se_e
+        );
+        // x/(1 − e^(−x)) − 1 = x/2 + x²/12 − x⁴/720 + …: between x/2 and x/2 + x²/12.
+        let x = k_r * dt;
+        assert!(
+            exact > leading && exact < leading + x * x / 12.0,
+            "discretisation error {exact} not in (k_rΔt/2, k_rΔt/2 + (k_rΔt)²/12) = ({leading}, {})",
+            leading + x * x / 12.0
+        );
+        errs.push((e, se_e));
+    }
+    for w in errs.windows(2) {
+        let order = (w[0].0 / w[1].0).log2();
+        let sigma =
+            ((w[0].1 / w[0].0).powi(2) + (w[1].1 / w[1].0).powi(2)).sqrt() / std::f64::consts::LN_2;
+        eprintln!("observed order {order:.3} ± {sigma:.3}");
+        assert!(
+            (order - 1.0).abs() < 4.0 * sigma + 0.05,
+            "observed order {order} not 1 within 4σ = {}",
+            4.0 * sigma
+        );
+    }
+}
