@@ -333,8 +333,9 @@ pub enum RateLawKind {
 pub struct AdhesionConfig {
     /// Fraction of particle base elements carrying a ligand `ρ_L` \[–\]; seed 0.5, accepted (0, 1].
     pub ligand_density: f64,
-    /// Reference bond count `N_L,0` \[–\]; seed 60 (N_L is reported as bonds/N_L,0).
-    pub n_bonds_ref: f64,
+    /// Reference bond count `N_L,0` \[–\]; `N_L` is reported as bonds/N_L,0. Default: the initial bond count at
+    /// this resolution (the seed's 60 is its initial count at its unknown resolution, physics.md §2.2).
+    pub n_bonds_ref: Option<f64>,
     /// Bond stiffness `σ̃ = σ H/(ρ ν²)` \[–\] (physical ν); seed 1 ⇔ 1.92·10⁻⁴ N/m.
     pub sigma_tilde: f64,
     /// Bonds form only for gaps below `y_cr` \[m\]; seed 25·10⁻⁹.
@@ -359,7 +360,7 @@ impl Default for AdhesionConfig {
     fn default() -> Self {
         Self {
             ligand_density: 0.5,
-            n_bonds_ref: 60.0,
+            n_bonds_ref: None,
             sigma_tilde: 1.0,
             phys_y_cr: 25e-9,
             phys_rest_length: 12.5e-9,
@@ -946,12 +947,9 @@ impl SceneConfig {
             a.ligand_density > 0.0 && a.ligand_density <= 1.0,
             "in (0, 1]",
         )?;
-        check(
-            "adhesion.n_bonds_ref",
-            a.n_bonds_ref,
-            a.n_bonds_ref >= 1.0,
-            ">= 1",
-        )?;
+        if let Some(n) = a.n_bonds_ref {
+            check("adhesion.n_bonds_ref", n, n >= 1.0, ">= 1")?;
+        }
         check_pos("adhesion.sigma_tilde", a.sigma_tilde)?;
         check_pos("adhesion.phys_y_cr", a.phys_y_cr)?;
         check(

@@ -42,9 +42,11 @@
 //! ```
 
 pub mod config;
+pub mod coupling;
 pub mod error;
 pub mod observables;
 pub mod output;
+pub mod scene;
 pub mod scenes;
 pub mod sweep;
 pub mod table;

@@ -648,7 +648,10 @@ impl ParameterTable {
                     None,
                     "",
                     Some(ligand_count(cfg, conv) as f64),
-                    Some(("N_L,0 (reference)", a.n_bonds_ref)),
+                    Some((
+                        "N_L,0 (reference)",
+                        a.n_bonds_ref.unwrap_or(ligand_count(cfg, conv) as f64),
+                    )),
                     "derived",
                 ),
                 row(

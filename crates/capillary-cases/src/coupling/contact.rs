@@ -1,0 +1,83 @@
+//! Contact forces between bodies and against the walls: the seed's vertex repulsion
+//! `F = C √(Δx/d⁵)` (physics.md §6.1) from the membrane crate, with the configured cut-off \[assumption\].
+//!
+//! Applied between the cell and the particle (both ways) and between the cell and both channel walls. The
+//! particle–wall pair is left to the bonds (the particle rests 12.5 nm = y_cr,eq above the wall, where the
+//! repulsion would dominate every other force) \[assumption\].
+
+use crate::config::ContactConfig;
+use crate::error::CasesError;
+use ibm_mls::{Pt2, Vec2};
+use membrane::{
+    RepulsionParams, RepulsionScratch, Truncation, Wall, accumulate_repulsion,
+    accumulate_wall_repulsion,
+};
+
+fn phys(e: impl std::fmt::Display) -> CasesError {
+    CasesError::Physics {
+        stage: "contact",
+        message: e.to_string(),
+    }
+}
+
+/// Contact model and its scratch buffers.
+#[derive(Debug)]
+pub struct Contact {
+    params: RepulsionParams,
+    scratch: RepulsionScratch,
+    walls: [Wall; 2],
+    /// Buffer for the forces on a rigid body's vertices.
+    pub rigid_forces: Vec<Vec2>,
+}
+
+impl Contact {
+    /// Contact between bodies in a channel of width `h` lattice units (walls `y = 0`, `y = h`).
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`] for invalid parameters.
+    pub fn new(cfg: &ContactConfig, h: f64) -> Result<Self, CasesError> {
+        let params = RepulsionParams {
+            strength: cfg.repulsion_strength.max(f64::MIN_POSITIVE),
+            dx: 1.0,
+            cutoff: cfg.repulsion_range,
+            truncation: Truncation::Hard,
+        };
+        params.validate().map_err(phys)?;
+        let walls = [
+            Wall::new(Pt2::new(0.0, 0.0), Vec2::new(0.0, 1.0)).map_err(phys)?,
+            Wall::new(Pt2::new(0.0, h), Vec2::new(0.0, -1.0)).map_err(phys)?,
+        ];
+        Ok(Self {
+            params,
+            scratch: RepulsionScratch::new(),
+            walls,
+            rigid_forces: Vec::new(),
+        })
+    }
+
+    /// Adds body–body repulsion to both force buffers.
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`].
+    pub fn between(
+        &mut self,
+        a: &[Pt2],
+        fa: &mut [Vec2],
+        b: &[Pt2],
+        fb: &mut [Vec2],
+    ) -> Result<(), CasesError> {
+        accumulate_repulsion(a, fa, b, fb, &self.params, &mut self.scratch).map_err(phys)?;
+        Ok(())
+    }
+
+    /// Adds wall repulsion from both channel walls.
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`].
+    pub fn walls(&mut self, x: &[Pt2], f: &mut [Vec2]) -> Result<(), CasesError> {
+        for w in &self.walls {
+            accumulate_wall_repulsion(x, f, w, &self.params).map_err(phys)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,110 @@
+//! Grid views: the fluid's density and velocity as an [`ibm_mls::GridView`], its body-force field as an
+//! [`ibm_mls::GridForceMut`], and field sampling with probe points clamped into the domain.
+
+use crate::error::CasesError;
+use ibm_mls::{FieldSample, GridShape, GridView, Kernel, Pt2};
+use lbm_core::Lattice;
+
+/// The IBM grid shape of an lbm-core lattice (same indexing `j·nx + i`, same periodicity).
+pub fn grid_shape(lattice: &Lattice) -> GridShape {
+    GridShape {
+        nx: lattice.nx,
+        ny: lattice.ny,
+        periodic_x: lattice.periodic_x,
+        periodic_y: lattice.periodic_y,
+    }
+}
+
+/// Clamps a point into the closed domain `[0, nx − 1] × [0, ny − 1]` along non-periodic axes.
+///
+/// Probe points of elements facing a nearby wall (the particle's base 12.5 nm above it, physics.md §4 last
+/// paragraph) would otherwise leave the domain; clamped, they sample the wall nodes \[assumption\].
+pub fn clamp_into(shape: &GridShape, x: Pt2) -> Pt2 {
+    let mut p = x;
+    if !shape.periodic_x {
+        p.x = p.x.clamp(0.0, (shape.nx - 1) as f64);
+    }
+    if !shape.periodic_y {
+        p.y = p.y.clamp(0.0, (shape.ny - 1) as f64);
+    }
+    p
+}
+
+/// Samples ρ, p, u and ∇u at `x` (clamped into the domain) with `kernel`.
+///
+/// # Errors
+/// [`CasesError::Physics`] with the IBM error (e.g. an ill-conditioned stencil).
+pub fn sample_clamped<K: Kernel>(
+    kernel: &K,
+    grid: &GridView<'_>,
+    index: usize,
+    x: Pt2,
+) -> Result<FieldSample, CasesError> {
+    ibm_mls::sample(kernel, grid, index, clamp_into(&grid.shape, x)).map_err(|e| {
+        CasesError::Physics {
+            stage: "field sampling",
+            message: e.to_string(),
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ibm_mls::{MlsExponential, Vec2};
+
+    #[test]
+    fn clamped_sampling_reproduces_a_linear_field_at_the_wall() {
+        // u = (0.01 y, 0): MLS reproduces linear fields exactly (physics.md §5.2), also on the clamped wall point.
+        let lat = Lattice::channel(12, 9, false);
+        let shape = grid_shape(&lat);
+        let rho = vec![1.0; shape.len()];
+        let u: Vec<Vec2> = (0..shape.len())
+            .map(|k| Vec2::new(0.01 * (k / 12) as f64, 0.0))
+            .collect();
+        let g = GridView {
+            shape,
+            rho: &rho,
+            u: &u,
+        };
+        let s = sample_clamped(&MlsExponential::default(), &g, 0, Pt2::new(5.3, -0.7)).unwrap();
+        assert!(s.u.x.abs() < 1e-12, "u at the clamped wall point {}", s.u.x);
+        assert!(
+            (s.grad_u[(0, 1)] - 0.01).abs() < 1e-10,
+            "du/dy {}",
+            s.grad_u[(0, 1)]
+        );
+        let s = sample_clamped(&MlsExponential::default(), &g, 0, Pt2::new(5.3, 4.25)).unwrap();
+        assert!((s.u.x - 0.0425).abs() < 1e-12);
+    }
+}
+
+/// Normal-probe hydrodynamic loads (physics.md §5.6, seed eqs. 14–15) with probe points clamped into the domain:
+/// for element l (centroid X_l, outward normal n_l, length l_l), X_p = clamp(X_l + h n_l),
+/// `F_l = −(p(X_p) − p_ref) n_l l_l + μ (∇u + ∇uᵀ)(X_p) n_l l_l` \[lu force per unit depth, on the body\].
+///
+/// Overwrites `out` (one force per element); returns the total. `p_ref` does not change the net force of a closed
+/// chain (Σ n_l l_l = 0).
+///
+/// # Errors
+/// [`CasesError::Physics`] from sampling; [`CasesError::Output`] never.
+pub fn probe_loads_clamped<K: Kernel>(
+    kernel: &K,
+    grid: &GridView<'_>,
+    elements: &[ibm_mls::Element],
+    distance: f64,
+    mu: f64,
+    p_ref: f64,
+    out: &mut [ibm_mls::Vec2],
+) -> Result<ibm_mls::Vec2, CasesError> {
+    debug_assert_eq!(elements.len(), out.len());
+    let mut total = ibm_mls::Vec2::zeros();
+    for (l, (e, o)) in elements.iter().zip(out.iter_mut()).enumerate() {
+        let s = sample_clamped(kernel, grid, l, e.centroid + e.normal * distance)?;
+        let strain = s.grad_u + s.grad_u.transpose();
+        let f = (-(s.pressure - p_ref) * e.normal + mu * (strain * e.normal)) * e.length;
+        *o = f;
+        total += f;
+    }
+    Ok(total)
+}

@@ -1,0 +1,229 @@
+//! Deformable bodies: [`MembraneBody`] (a [`membrane::Membrane`] with the scratch buffers of the coupling) and
+//! the one-step adapter [`MembraneMarkers`] implementing [`ibm_mls::LagrangianBody`].
+//!
+//! The seed couples membranes by direct forcing (physics.md §5.4, §6.2): markers at element centroids prescribe
+//! `U^d = ½(ẋ_i + ẋ_{i+1})` (the membrane's element velocities); the membrane feels the fluid through the
+//! normal-probe loads (added to its external forces) and moves with the fluid velocity interpolated at its vertices.
+
+use super::grid::{probe_loads_clamped, sample_clamped};
+use crate::error::CasesError;
+use ibm_mls::{Element, GridView, Kernel, LagrangianBody, MarkerForcing, Pt2, Vec2};
+use membrane::Membrane;
+
+fn phys(stage: &'static str, e: impl std::fmt::Display) -> CasesError {
+    CasesError::Physics {
+        stage,
+        message: e.to_string(),
+    }
+}
+
+/// A membrane and its coupling buffers (allocated once, reused every step).
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+pub struct MembraneBody {
+    /// The membrane (mechanics and vertex integrator).
+    pub membrane: Membrane,
+    /// Rest perimeter `P₀` \[lu\] for `δp`.
+    pub rest_perimeter: f64,
+    #[serde(skip)]
+    elements: Vec<Element>,
+    #[serde(skip)]
+    markers: Vec<Pt2>,
+    #[serde(skip)]
+    ds: Vec<f64>,
+    #[serde(skip)]
+    desired: Vec<Vec2>,
+    #[serde(skip)]
+    received: Vec<Vec2>,
+    #[serde(skip)]
+    u_vertices: Vec<Vec2>,
+    #[serde(skip)]
+    element_loads: Vec<Vec2>,
+    #[serde(skip)]
+    vertex_loads: Vec<Vec2>,
+}
+
+impl MembraneBody {
+    /// Wraps a membrane; markers are computed from its current positions.
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`] for a degenerate chain.
+    pub fn new(membrane: Membrane) -> Result<Self, CasesError> {
+        let rest_perimeter = membrane.mesh().rest_perimeter();
+        let mut b = Self {
+            membrane,
+            rest_perimeter,
+            elements: Vec::new(),
+            markers: Vec::new(),
+            ds: Vec::new(),
+            desired: Vec::new(),
+            received: Vec::new(),
+            u_vertices: Vec::new(),
+            element_loads: Vec::new(),
+            vertex_loads: Vec::new(),
+        };
+        b.refresh_markers()?;
+        Ok(b)
+    }
+
+    /// Recomputes elements, markers, weights and the desired velocities from the membrane's current state
+    /// (also re-creates the buffers after deserialisation).
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`] for a degenerate chain.
+    pub fn refresh_markers(&mut self) -> Result<(), CasesError> {
+        let n = self.membrane.len();
+        let zero = Element {
+            centroid: Pt2::origin(),
+            normal: Vec2::zeros(),
+            length: 0.0,
+        };
+        self.elements.resize(n, zero);
+        ibm_mls::chain_elements_into(self.membrane.positions(), &mut self.elements)
+            .map_err(|e| phys("membrane markers", e))?;
+        self.markers.clear();
+        self.markers
+            .extend(self.elements.iter().map(|e| e.centroid));
+        self.ds.clear();
+        self.ds.extend(self.elements.iter().map(|e| e.length));
+        self.desired.resize(n, Vec2::zeros());
+        self.membrane
+            .element_velocities_into(&mut self.desired)
+            .map_err(|e| phys("membrane markers", e))?;
+        self.received.resize(n, Vec2::zeros());
+        self.u_vertices.resize(n, Vec2::zeros());
+        self.element_loads.resize(n, Vec2::zeros());
+        self.vertex_loads.resize(n, Vec2::zeros());
+        Ok(())
+    }
+
+    /// Vertex positions \[lu\].
+    pub fn vertices(&self) -> &[Pt2] {
+        self.membrane.positions()
+    }
+
+    /// Current elements (after the last [`MembraneBody::refresh_markers`]).
+    pub fn elements(&self) -> &[Element] {
+        &self.elements
+    }
+
+    /// Adds the normal-probe hydrodynamic loads (split ½/½ to the vertices) to the membrane's external forces;
+    /// returns the net load \[lu\].
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`] from sampling or the split.
+    pub fn accumulate_probe_loads<K: Kernel>(
+        &mut self,
+        kernel: &K,
+        grid: &GridView<'_>,
+        distance: f64,
+        mu: f64,
+        p_ref: f64,
+    ) -> Result<Vec2, CasesError> {
+        let total = probe_loads_clamped(
+            kernel,
+            grid,
+            &self.elements,
+            distance,
+            mu,
+            p_ref,
+            &mut self.element_loads,
+        )?;
+        self.vertex_loads
+            .iter_mut()
+            .for_each(|f| *f = Vec2::zeros());
+        ibm_mls::split_to_vertices(&self.element_loads, &mut self.vertex_loads)
+            .map_err(|e| phys("probe loads", e))?;
+        for (f, l) in self
+            .membrane
+            .external_forces_mut()
+            .iter_mut()
+            .zip(&self.vertex_loads)
+        {
+            *f += l;
+        }
+        Ok(total)
+    }
+
+    /// Interpolates the fluid velocity at the vertices and advances the membrane one fluid step
+    /// ([`membrane::Membrane::step`]; clears its external forces), then refreshes the markers.
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`] from sampling or the membrane step.
+    pub fn advance<K: Kernel>(
+        &mut self,
+        kernel: &K,
+        grid: &GridView<'_>,
+    ) -> Result<membrane::StepReport, CasesError> {
+        for (v, (x, u)) in self
+            .membrane
+            .positions()
+            .iter()
+            .zip(self.u_vertices.iter_mut())
+            .enumerate()
+        {
+            *u = sample_clamped(kernel, grid, v, *x)?.u;
+        }
+        let rep = self
+            .membrane
+            .step(&self.u_vertices)
+            .map_err(|e| phys("membrane step", e))?;
+        self.refresh_markers()?;
+        Ok(rep)
+    }
+
+    /// Relative perimeter change `δp = (P − P₀)/P₀` of the current shape.
+    pub fn delta_p(&self) -> f64 {
+        crate::observables::delta_p(self.membrane.positions(), self.rest_perimeter)
+    }
+}
+
+/// One-step borrowing adapter: a [`MembraneBody`] as an IBM body (direct forcing towards its element velocities).
+#[derive(Debug)]
+pub struct MembraneMarkers<'a>(pub &'a mut MembraneBody);
+
+impl LagrangianBody for MembraneMarkers<'_> {
+    fn marker_positions(&self) -> &[Pt2] {
+        &self.0.markers
+    }
+    fn marker_weights(&self) -> &[f64] {
+        &self.0.ds
+    }
+    fn forcing(&self) -> MarkerForcing<'_> {
+        MarkerForcing::Velocity(&self.0.desired)
+    }
+    fn receive_velocities(&mut self, u: &[Vec2]) {
+        self.0.received.copy_from_slice(u);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use membrane::{AreaPenalty, IntegratorParams, Mesh, Stretching, shapes};
+
+    #[test]
+    fn adapter_exposes_element_centroids_lengths_and_velocities() {
+        let mesh =
+            Mesh::from_reference(shapes::circle(Pt2::new(10.0, 10.0), 5.0, 1.0).unwrap()).unwrap();
+        let m = Membrane::new(mesh, 1.0, IntegratorParams::default())
+            .unwrap()
+            .with_model(Stretching::new(0.01).unwrap())
+            .unwrap()
+            .with_model(AreaPenalty::default())
+            .unwrap();
+        let mut b = MembraneBody::new(m).unwrap();
+        let n = b.vertices().len();
+        let a = MembraneMarkers(&mut b);
+        assert_eq!(a.marker_positions().len(), n);
+        // markers are element midpoints (physics.md §5.1)
+        let x = a.0.vertices();
+        let mid = Pt2::from((x[0].coords + x[1].coords) * 0.5);
+        assert!((a.marker_positions()[0] - mid).norm() < 1e-14);
+        let total: f64 = a.marker_weights().iter().sum();
+        assert!(
+            (total - b.rest_perimeter).abs() < 1e-12,
+            "Σ ds = P₀ at rest"
+        );
+        assert!(b.delta_p().abs() < 1e-14);
+    }
+}

@@ -1,0 +1,9 @@
+//! Glue between the physics crates (style.md §1): grid views of the fluid, one-step borrowing adapters that
+//! implement [`ibm_mls::LagrangianBody`] for membranes and rigid bodies, normal-probe loads, bond links and
+//! contact forces. Nothing here is physics of its own; every formula lives in the crate it calls.
+
+pub mod adhesion;
+pub mod contact;
+pub mod grid;
+pub mod membrane;
+pub mod rigid;

@@ -1,0 +1,748 @@
+//! The coupled [`Scene`]: fluid, optional IBM, an optional cell, an optional particle (soft, rigid or fixed),
+//! optional bonds and contact, built from a validated [`SceneConfig`] by [`Scene::build`]. A scene builds only the
+//! parts it needs: no IBM in a plain channel, no kinetics for a fixed particle.
+
+use crate::config::{CellShape, ParticleMechanics, ParticleShape, SceneConfig};
+use crate::coupling::adhesion::AdhesionLink;
+use crate::coupling::contact::Contact;
+use crate::coupling::grid::grid_shape;
+use crate::coupling::membrane::{MembraneBody, MembraneMarkers};
+use crate::coupling::rigid::{RigidMarkers, RigidScratch};
+use crate::error::CasesError;
+use crate::observables::{Sample, centroid};
+use ibm_mls::{GridForceMut, GridView, Ibm, IbmConfig, LagrangianBody, MlsExponential, Pt2, Vec2};
+use lbm_core::boundary::{Edge, ZouHePressure, ZouHeVelocity, ZouHeWall};
+use lbm_core::units::UnitConverter;
+use lbm_core::{Bgk, Guo, Lattice, Solver, Threads};
+use membrane::{
+    AreaPenalty, Bending, IntegratorParams, Membrane, Mesh, StabilityPolicy, StiffnessConvention,
+    Stretching,
+};
+use rigid_body::{BodyKind, RigidBody2, Shape2};
+
+/// Reference pressure `p_ref = c_s² ρ₀ = 1/3` \[lu\] (physics.md §2.1 \[assumption\]: the outlet pressure).
+pub const P_REF: f64 = 1.0 / 3.0;
+
+/// Largest number of membrane sub-steps accepted by the automatic sub-stepping.
+pub const MAX_MEMBRANE_SUBSTEPS: usize = 64;
+
+/// Names of the stages of [`Scene::step`], in order.
+pub const STAGES: [&str; 7] = [
+    "forces",
+    "advance",
+    "clear_force",
+    "ibm",
+    "fluid",
+    "kinetics",
+    "probes",
+];
+
+fn phys(stage: &'static str, e: impl std::fmt::Display) -> CasesError {
+    CasesError::Physics {
+        stage,
+        message: e.to_string(),
+    }
+}
+
+/// The particle in a scene.
+#[derive(Debug)]
+pub enum Particle {
+    /// Deformable (membrane) particle.
+    Soft(Box<MembraneBody>),
+    /// Rigid particle (free or fixed), with its coupling scratch.
+    Rigid(Box<RigidBody2>, RigidScratch),
+}
+
+impl Particle {
+    /// Vertex positions \[lu\].
+    pub fn vertices(&self) -> &[Pt2] {
+        match self {
+            Particle::Soft(m) => m.vertices(),
+            Particle::Rigid(b, _) => b.vertex_positions(),
+        }
+    }
+}
+
+/// Diagnostics of one step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepReport {
+    /// Step just completed (1-based count of steps taken).
+    pub step: u64,
+    /// Max slip `|U − U^d|` at the markers after forcing \[lu\] (0 without IBM).
+    pub max_slip: f64,
+    /// Membrane sub-steps used by the cell (0 without a cell).
+    pub cell_substeps: usize,
+}
+
+/// A coupled scene (lattice units inside).
+pub struct Scene {
+    /// Configuration it was built from.
+    pub config: SceneConfig,
+    /// Unit converter.
+    pub units: UnitConverter,
+    /// The fluid (BGK + Guo).
+    pub fluid: Solver<Bgk, Guo>,
+    /// Immersed boundary (None for a plain channel).
+    pub ibm: Option<Ibm<MlsExponential>>,
+    /// The cell, if any.
+    pub cell: Option<MembraneBody>,
+    /// The particle, if any.
+    pub particle: Option<Particle>,
+    /// Bonds of the particle (None for fixed particles and scenes without a particle).
+    pub adhesion: Option<AdhesionLink>,
+    /// Contact model (None without bodies).
+    pub contact: Option<Contact>,
+    kernel: MlsExponential,
+    step: u64,
+    mu: f64,
+    probe_distance: f64,
+    stage_log: Option<Vec<&'static str>>,
+    force_clears: u64,
+}
+
+impl std::fmt::Debug for Scene {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Scene")
+            .field("name", &self.config.name)
+            .field("step", &self.step)
+            .field("ibm", &self.ibm.is_some())
+            .field("cell", &self.cell.is_some())
+            .field("particle", &self.particle.is_some())
+            .field("adhesion", &self.adhesion.is_some())
+            .finish()
+    }
+}
+
+/// Options of [`Scene::build`] that are not part of the physics configuration.
+#[derive(Debug, Clone, Default)]
+pub struct BuildOptions {
+    /// Thread choice of the fluid kernel.
+    pub threads: Option<Threads>,
+    /// Pre-relaxed cell shape (bullet/parachute), vertex positions in lu relative to the centroid; the rest state
+    /// stays the circular/biconcave one.
+    pub prerelaxed_cell: Option<Vec<Pt2>>,
+}
+
+impl Scene {
+    /// Builds the scene for a configuration (validated here).
+    ///
+    /// # Errors
+    /// Validation errors; [`CasesError::Physics`] when a physics crate rejects a derived parameter;
+    /// [`CasesError::Inconsistent`] for a bullet/parachute cell without `prerelaxed_cell`.
+    pub fn build(config: &SceneConfig, opts: &BuildOptions) -> Result<Self, CasesError> {
+        let units = config.validate()?;
+        let (nx, ny) = crate::table::grid_shape(config, &units);
+        let lattice = Lattice::channel(nx, ny, false);
+        let bgk = Bgk::new(units.tau()).map_err(|e| phys("fluid", e))?;
+        let mut fluid = Solver::new(lattice, bgk, Guo).map_err(|e| phys("fluid", e))?;
+        if let Some(t) = opts.threads {
+            fluid.set_threads(t);
+        }
+        let u_max = units.u_max();
+        fluid
+            .add_boundary(Box::new(ZouHeVelocity::parabolic(
+                Edge::West,
+                u_max,
+                &lattice,
+            )))
+            .map_err(|e| phys("fluid", e))?;
+        fluid
+            .add_boundary(Box::new(ZouHePressure::new(Edge::East, 1.0)))
+            .map_err(|e| phys("fluid", e))?;
+        fluid
+            .add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+            .map_err(|e| phys("fluid", e))?;
+        fluid
+            .add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))
+            .map_err(|e| phys("fluid", e))?;
+        // start from the developed Poiseuille flow: u = 4u_max y(H − y)/H², ρ from the linear pressure drop
+        // dp/dx = −8μu_max/H² (physics.md §1.2), ρ = 1 at the outlet
+        let h = (ny - 1) as f64;
+        let l = (nx - 1) as f64;
+        let nu = units.nu();
+        fluid
+            .initialize_equilibrium(|i, j| {
+                let y = j as f64;
+                let ux = 4.0 * u_max * y * (h - y) / (h * h);
+                let rho = 1.0 + 3.0 * 8.0 * nu * u_max * (l - i as f64) / (h * h);
+                (rho, Vec2::new(ux, 0.0))
+            })
+            .map_err(|e| phys("fluid", e))?;
+        fluid.compute_macroscopic();
+
+        let integrator = IntegratorParams {
+            dt: 1.0,
+            substeps: 1,
+            policy: StabilityPolicy::AutoSubstep {
+                max_substeps: MAX_MEMBRANE_SUBSTEPS,
+            },
+        };
+        let cell = match &config.cell {
+            None => None,
+            Some(c) => {
+                let center = Pt2::new(
+                    units.length_to_lattice(c.phys_center[0]),
+                    units.length_to_lattice(c.phys_center[1]),
+                );
+                let r = units.length_to_lattice(0.5 * c.phys_diameter);
+                let rest = match c.shape {
+                    CellShape::Circular | CellShape::Bullet => {
+                        membrane::shapes::circle(center, r, c.marker_spacing)
+                    }
+                    CellShape::Biconcave | CellShape::Parachute => membrane::shapes::biconcave(
+                        center,
+                        r,
+                        c.marker_spacing,
+                        membrane::BiconcaveThickness::Pozrikidis,
+                    ),
+                }
+                .map_err(|e| phys("cell shape", e))?;
+                let mesh = Mesh::from_reference(rest).map_err(|e| phys("cell mesh", e))?;
+                let k_s = units.membrane_stiffness_from_ca(c.ca)?;
+                let mut m = Membrane::new(mesh, c.density_ratio, integrator)
+                    .map_err(|e| phys("cell membrane", e))?
+                    .with_model(
+                        Stretching::with_convention(k_s, StiffnessConvention::TensionModulus)
+                            .map_err(|e| phys("cell stretching", e))?,
+                    )
+                    .map_err(|e| phys("cell membrane", e))?;
+                if c.area_penalty > 0.0 {
+                    m.add_model(
+                        AreaPenalty::new(c.area_penalty, P_REF)
+                            .map_err(|e| phys("cell area", e))?,
+                    )
+                    .map_err(|e| phys("cell membrane", e))?;
+                }
+                if c.bending_ratio > 0.0 {
+                    m.add_model(
+                        Bending::new(c.bending_ratio * k_s).map_err(|e| phys("cell bending", e))?,
+                    )
+                    .map_err(|e| phys("cell membrane", e))?;
+                }
+                if matches!(c.shape, CellShape::Bullet | CellShape::Parachute) {
+                    let rel = opts.prerelaxed_cell.as_ref().ok_or_else(|| {
+                        CasesError::Inconsistent(format!(
+                            "cell.shape = {:?} needs a pre-relaxed shape (run through capillary_cases::run)",
+                            c.shape
+                        ))
+                    })?;
+                    if rel.len() != m.len() {
+                        return Err(CasesError::Inconsistent(format!(
+                            "pre-relaxed cell has {} vertices, the rest shape {}",
+                            rel.len(),
+                            m.len()
+                        )));
+                    }
+                    let x: Vec<Pt2> = rel.iter().map(|p| center + p.coords).collect();
+                    m.set_positions(&x)
+                        .map_err(|e| phys("pre-relaxed cell", e))?;
+                }
+                Some(MembraneBody::new(m)?)
+            }
+        };
+
+        let mut adhesion = None;
+        let particle = match &config.particle {
+            None => None,
+            Some(p) => {
+                let c = p.phys_center();
+                let center = Pt2::new(units.length_to_lattice(c[0]), units.length_to_lattice(c[1]));
+                let b = units.length_to_lattice(p.phys_base);
+                let hh = units.length_to_lattice(p.phys_height());
+                let part = match p.mechanics {
+                    ParticleMechanics::Soft => {
+                        let outline = match p.shape {
+                            ParticleShape::Rectangle => {
+                                membrane::shapes::rectangle(center, b, hh, p.marker_spacing)
+                            }
+                            ParticleShape::Circle => {
+                                membrane::shapes::circle(center, 0.5 * hh, p.marker_spacing)
+                            }
+                        }
+                        .map_err(|e| phys("particle shape", e))?;
+                        let mesh =
+                            Mesh::from_reference(outline).map_err(|e| phys("particle mesh", e))?;
+                        let k_s = units.membrane_stiffness_from_ca(p.ca)?;
+                        let mut m = Membrane::new(mesh, p.density_ratio, integrator)
+                            .map_err(|e| phys("particle membrane", e))?
+                            .with_model(
+                                Stretching::with_convention(
+                                    k_s,
+                                    StiffnessConvention::TensionModulus,
+                                )
+                                .map_err(|e| phys("particle stretching", e))?,
+                            )
+                            .map_err(|e| phys("particle membrane", e))?;
+                        if p.area_penalty > 0.0 {
+                            m.add_model(
+                                AreaPenalty::new(p.area_penalty, P_REF)
+                                    .map_err(|e| phys("particle area", e))?,
+                            )
+                            .map_err(|e| phys("particle membrane", e))?;
+                        }
+                        if p.bending_ratio > 0.0 {
+                            m.add_model(
+                                Bending::new(p.bending_ratio * k_s)
+                                    .map_err(|e| phys("particle bending", e))?,
+                            )
+                            .map_err(|e| phys("particle membrane", e))?;
+                        }
+                        Particle::Soft(Box::new(MembraneBody::new(m)?))
+                    }
+                    ParticleMechanics::Rigid | ParticleMechanics::Fixed => {
+                        let shape = match p.shape {
+                            ParticleShape::Rectangle => Shape2::rectangle(b, hh),
+                            ParticleShape::Circle => Shape2::disk(0.5 * hh),
+                        }
+                        .map_err(|e| phys("particle shape", e))?;
+                        let kind = if p.mechanics == ParticleMechanics::Fixed {
+                            BodyKind::Fixed
+                        } else {
+                            BodyKind::Free
+                        };
+                        let body = RigidBody2::builder(shape)
+                            .density(p.density_ratio)
+                            .centroid(center)
+                            .spacing(p.marker_spacing)
+                            .kind(kind)
+                            .build()
+                            .map_err(|e| phys("rigid particle", e))?;
+                        Particle::Rigid(Box::new(body), RigidScratch::default())
+                    }
+                };
+                if p.mechanics != ParticleMechanics::Fixed {
+                    let a = config.adhesion_or_default();
+                    // ligand candidates: elements facing the wall (outward normal pointing down)
+                    let v = part.vertices();
+                    let n = v.len();
+                    let candidates: Vec<usize> = (0..n)
+                        .filter(|&l| {
+                            let t = v[(l + 1) % n] - v[l];
+                            let len = t.norm();
+                            len > 0.0 && -t.x / len < -0.5
+                        })
+                        .collect();
+                    adhesion = Some(AdhesionLink::new(
+                        &a,
+                        &units,
+                        candidates,
+                        v,
+                        config.run.seed,
+                    )?);
+                }
+                Some(part)
+            }
+        };
+        let has_bodies = cell.is_some() || particle.is_some();
+        let ibm = if has_bodies {
+            Some(
+                Ibm::new(MlsExponential::default(), IbmConfig::default())
+                    .map_err(|e| phys("ibm", e))?,
+            )
+        } else {
+            None
+        };
+        let contact = if has_bodies {
+            Some(Contact::new(&config.contact, h)?)
+        } else {
+            None
+        };
+        Ok(Self {
+            config: config.clone(),
+            mu: units.nu(),
+            probe_distance: config.ibm.probe_distance,
+            units,
+            fluid,
+            ibm,
+            cell,
+            particle,
+            adhesion,
+            contact,
+            kernel: MlsExponential::default(),
+            step: 0,
+            stage_log: None,
+            force_clears: 0,
+        })
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// Advective time `t u_max/H`.
+    pub fn t_star(&self) -> f64 {
+        self.units.convective_time(self.step as f64)
+    }
+
+    /// Starts recording stage names (for tests of the step order); returns the previous log.
+    pub fn record_stages(&mut self, on: bool) -> Option<Vec<&'static str>> {
+        std::mem::replace(
+            &mut self.stage_log,
+            if on { Some(Vec::new()) } else { None },
+        )
+    }
+
+    /// Recorded stage names.
+    pub fn stage_log(&self) -> &[&'static str] {
+        self.stage_log.as_deref().unwrap_or(&[])
+    }
+
+    /// Number of times the Eulerian force field was cleared.
+    pub fn force_clears(&self) -> u64 {
+        self.force_clears
+    }
+
+    fn mark(&mut self, stage: &'static str) {
+        if let Some(log) = &mut self.stage_log {
+            log.push(stage);
+        }
+    }
+
+    /// One coupled step. **This order is the contract** (style.md §4); `tests/step_order.rs` pins it.
+    ///
+    /// 1. `forces` — Lagrangian forces on the bodies from the current fluid fields: normal-probe hydrodynamic
+    ///    loads (physics.md §5.6), contact repulsion (cell–particle, cell–walls), bond forces (§6.4). Membrane
+    ///    internal forces are evaluated inside the membrane step.
+    /// 2. `advance` — membrane vertices move with the fluid velocity interpolated at them plus ½F/m (§6.2,
+    ///    sub-stepped if needed); rigid bodies integrate (§6.3). Their new velocities become the desired marker
+    ///    velocities `U^d`.
+    /// 3. `clear_force` — the Eulerian body-force field is cleared, once (no other drive: the flow is driven by
+    ///    the inlet).
+    /// 4. `ibm` — macroscopic fields of the current populations with the empty force (the unforced `u*`), then
+    ///    direct forcing at all markers (γ = 2 half-shift under Guo, ibm-mls) spread into the force field.
+    /// 5. `fluid` — collide and stream with the Guo source, Zou–He boundaries, then the macroscopic fields
+    ///    (force-shifted velocity) used by the next step's loads and by the observables.
+    /// 6. `kinetics` — stochastic bond formation/rupture at the new positions with the seeded counter-based RNG.
+    /// 7. `probes` — finiteness check of the fluid and the bodies.
+    ///
+    /// Parts a scene does not have are skipped, but the stages are always visited in this order.
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`] from a physics crate, [`CasesError::NonFinite`] naming the stage.
+    pub fn step(&mut self) -> Result<StepReport, CasesError> {
+        let shape = grid_shape(&self.fluid.lattice());
+        let mut report = StepReport::default();
+        // 1. forces
+        self.mark(STAGES[0]);
+        {
+            let grid = GridView {
+                shape,
+                rho: self.fluid.density(),
+                u: self.fluid.velocity(),
+            };
+            let (k, d, mu) = (&self.kernel, self.probe_distance, self.mu);
+            if let Some(c) = &mut self.cell {
+                c.accumulate_probe_loads(k, &grid, d, mu, P_REF)?;
+            }
+            match &mut self.particle {
+                Some(Particle::Soft(m)) => {
+                    m.accumulate_probe_loads(k, &grid, d, mu, P_REF)?;
+                }
+                Some(Particle::Rigid(b, s)) if b.kind() != BodyKind::Fixed => {
+                    s.accumulate_probe_loads(b, k, &grid, d, mu, P_REF)?;
+                }
+                _ => {}
+            }
+        }
+        if let Some(contact) = &mut self.contact {
+            if let Some(c) = &mut self.cell {
+                let (x, f) = c.membrane.contact_view();
+                contact.walls(x, f)?;
+                match &mut self.particle {
+                    Some(Particle::Soft(m)) => {
+                        let (y, g) = m.membrane.contact_view();
+                        let (x, f) = c.membrane.contact_view();
+                        contact.between(x, f, y, g)?;
+                    }
+                    Some(Particle::Rigid(b, _)) => {
+                        let mut buf = std::mem::take(&mut contact.rigid_forces);
+                        buf.clear();
+                        buf.resize(b.vertex_positions().len(), Vec2::zeros());
+                        let (x, f) = c.membrane.contact_view();
+                        contact.between(x, f, b.vertex_positions(), &mut buf)?;
+                        if b.kind() != BodyKind::Fixed {
+                            b.accumulate_vertex_forces(&buf)
+                                .map_err(|e| phys("contact", e))?;
+                        }
+                        contact.rigid_forces = buf;
+                    }
+                    None => {}
+                }
+            }
+        }
+        if let (Some(link), Some(p)) = (&mut self.adhesion, &mut self.particle) {
+            match p {
+                Particle::Soft(m) => {
+                    let f = link.compute_forces(m.membrane.positions())?;
+                    for (e, fi) in m.membrane.external_forces_mut().iter_mut().zip(f) {
+                        *e += fi;
+                    }
+                }
+                Particle::Rigid(b, _) => {
+                    let f = link.compute_forces(b.vertex_positions())?;
+                    b.accumulate_vertex_forces(f)
+                        .map_err(|e| phys("bond forces", e))?;
+                }
+            }
+        }
+        // 2. advance
+        self.mark(STAGES[1]);
+        {
+            let grid = GridView {
+                shape,
+                rho: self.fluid.density(),
+                u: self.fluid.velocity(),
+            };
+            if let Some(c) = &mut self.cell {
+                report.cell_substeps = c.advance(&self.kernel, &grid)?.substeps;
+            }
+            match &mut self.particle {
+                Some(Particle::Soft(m)) => {
+                    m.advance(&self.kernel, &grid)?;
+                }
+                Some(Particle::Rigid(b, _)) => {
+                    b.integrate(1.0).map_err(|e| phys("rigid step", e))?;
+                }
+                None => {}
+            }
+        }
+        // 3. clear the force field once
+        self.mark(STAGES[2]);
+        self.fluid.clear_body_force();
+        self.force_clears += 1;
+        // 4. IBM
+        self.mark(STAGES[3]);
+        if let Some(ibm) = &mut self.ibm {
+            self.fluid.compute_macroscopic();
+            let (rho, u, force) = self.fluid.coupling_fields();
+            let grid = GridView { shape, rho, u };
+            let mut fm = GridForceMut { shape, force };
+            let mut cell_a = self.cell.as_mut().map(MembraneMarkers);
+            let mut soft_a = None;
+            let mut rigid_a = None;
+            match &mut self.particle {
+                Some(Particle::Soft(m)) => soft_a = Some(MembraneMarkers(m)),
+                Some(Particle::Rigid(b, _)) => rigid_a = Some(RigidMarkers(b)),
+                None => {}
+            }
+            let mut bodies: Vec<&mut dyn LagrangianBody> = Vec::with_capacity(2);
+            if let Some(a) = cell_a.as_mut() {
+                bodies.push(a);
+            }
+            if let Some(a) = soft_a.as_mut() {
+                bodies.push(a);
+            }
+            if let Some(a) = rigid_a.as_mut() {
+                bodies.push(a);
+            }
+            let rep = ibm
+                .couple(&mut bodies, &grid, &mut fm)
+                .map_err(|e| phys("ibm", e))?;
+            report.max_slip = rep.max_slip;
+        }
+        // 5. fluid
+        self.mark(STAGES[4]);
+        self.fluid.step().map_err(|e| phys("fluid", e))?;
+        self.fluid.compute_macroscopic();
+        self.step += 1;
+        // 6. kinetics
+        self.mark(STAGES[5]);
+        if let (Some(link), Some(p)) = (&mut self.adhesion, &self.particle) {
+            link.update(self.step, p.vertices())?;
+        }
+        // 7. probes
+        self.mark(STAGES[6]);
+        self.check_finite()?;
+        report.step = self.step;
+        Ok(report)
+    }
+
+    fn check_finite(&self) -> Result<(), CasesError> {
+        let bad = |x: &[Pt2]| x.iter().any(|p| !(p.x.is_finite() && p.y.is_finite()));
+        if let Some(c) = &self.cell
+            && bad(c.vertices())
+        {
+            return Err(CasesError::NonFinite {
+                stage: "advance (cell)",
+                step: self.step,
+            });
+        }
+        if let Some(p) = &self.particle
+            && bad(p.vertices())
+        {
+            return Err(CasesError::NonFinite {
+                stage: "advance (particle)",
+                step: self.step,
+            });
+        }
+        // fluid: sample the density field (the solver's own check runs every DEFAULT_CHECK_INTERVAL steps)
+        if self
+            .fluid
+            .density()
+            .iter()
+            .step_by(7)
+            .any(|r| !r.is_finite())
+        {
+            return Err(CasesError::NonFinite {
+                stage: "fluid",
+                step: self.step,
+            });
+        }
+        Ok(())
+    }
+
+    /// Observables at the current step.
+    pub fn sample(&self) -> Sample {
+        let h = self.units.n_h() as f64;
+        let cc = self.cell.as_ref().map(|c| centroid(c.vertices()));
+        let pc = self.particle.as_ref().map(|p| centroid(p.vertices()));
+        let n_l = match (&self.adhesion, &self.particle) {
+            (Some(a), _) => Some(a.bond_fraction()),
+            (None, Some(_)) => Some(1.0), // fixed particle: N_L ≡ 1 (physics.md §7.2)
+            _ => None,
+        };
+        Sample {
+            step: self.step,
+            t_star: self.t_star(),
+            delta_p: self.cell.as_ref().map(|c| c.delta_p()),
+            r_over_h: match (cc, pc) {
+                (Some(a), Some(b)) => Some((a - b).norm() / h),
+                _ => None,
+            },
+            n_l,
+            cell_center: cc.map(|c| [c.x / h, c.y / h]),
+            particle_center: pc.map(|c| [c.x / h, c.y / h]),
+        }
+    }
+
+    /// Body outlines in units of `H` (cell first, then particle).
+    pub fn outlines(&self) -> Vec<Vec<Pt2>> {
+        let h = self.units.n_h() as f64;
+        let scale = |x: &[Pt2]| {
+            x.iter()
+                .map(|p| Pt2::new(p.x / h, p.y / h))
+                .collect::<Vec<_>>()
+        };
+        let mut out = Vec::new();
+        if let Some(c) = &self.cell {
+            out.push(scale(c.vertices()));
+        }
+        if let Some(p) = &self.particle {
+            out.push(scale(p.vertices()));
+        }
+        out
+    }
+
+    /// The cell's vertices relative to its centroid \[lu\] (for pre-relaxed shapes).
+    pub fn cell_shape_relative(&self) -> Option<Vec<Pt2>> {
+        self.cell.as_ref().map(|c| {
+            let x = c.vertices();
+            let cc = centroid(x);
+            x.iter().map(|p| Pt2::from(p - cc)).collect()
+        })
+    }
+
+    /// Complete dynamic state for a checkpoint.
+    pub fn state(&self) -> SceneState {
+        SceneState {
+            name: self.config.name.clone(),
+            step: self.step,
+            fluid: self.fluid.state(),
+            cell: self.cell.as_ref().map(|c| membrane_value(&c.membrane)),
+            soft_particle: match &self.particle {
+                Some(Particle::Soft(m)) => Some(membrane_value(&m.membrane)),
+                _ => None,
+            },
+            rigid_particle: match &self.particle {
+                Some(Particle::Rigid(b, _)) => Some((**b).clone()),
+                _ => None,
+            },
+            bonds: self.adhesion.as_ref().map(|a| a.population.state().clone()),
+        }
+    }
+
+    /// Restores a state taken with [`Scene::state`] from a scene built with the same configuration; the
+    /// continuation is bitwise identical to the uninterrupted run.
+    ///
+    /// # Errors
+    /// [`CasesError::Inconsistent`] if the state does not match the scene; [`CasesError::Physics`].
+    pub fn restore(&mut self, s: SceneState) -> Result<(), CasesError> {
+        if s.name != self.config.name {
+            return Err(CasesError::Inconsistent(format!(
+                "checkpoint of `{}` cannot resume `{}`",
+                s.name, self.config.name
+            )));
+        }
+        self.fluid
+            .restore_state(s.fluid)
+            .map_err(|e| phys("restore fluid", e))?;
+        match (&mut self.cell, s.cell) {
+            (Some(c), Some(m)) => {
+                c.membrane = membrane_from_value(m)?;
+                c.refresh_markers()?;
+            }
+            (None, None) => {}
+            _ => {
+                return Err(CasesError::Inconsistent(
+                    "checkpoint and scene differ in the cell".into(),
+                ));
+            }
+        }
+        match (&mut self.particle, s.soft_particle, s.rigid_particle) {
+            (Some(Particle::Soft(p)), Some(m), None) => {
+                p.membrane = membrane_from_value(m)?;
+                p.refresh_markers()?;
+            }
+            (Some(Particle::Rigid(b, _)), None, Some(r)) => **b = r,
+            (None, None, None) => {}
+            _ => {
+                return Err(CasesError::Inconsistent(
+                    "checkpoint and scene differ in the particle".into(),
+                ));
+            }
+        }
+        match (&mut self.adhesion, s.bonds) {
+            (Some(a), Some(st)) => a
+                .population
+                .restore(st)
+                .map_err(|e| phys("restore bonds", e))?,
+            (None, None) => {}
+            _ => {
+                return Err(CasesError::Inconsistent(
+                    "checkpoint and scene differ in the bonds".into(),
+                ));
+            }
+        }
+        self.step = s.step;
+        Ok(())
+    }
+}
+
+fn membrane_value(m: &Membrane) -> serde_json::Value {
+    // Membrane serialises plain data (positions, history, built-in models); to_value cannot fail for it
+    serde_json::to_value(m).unwrap_or(serde_json::Value::Null)
+}
+
+fn membrane_from_value(v: serde_json::Value) -> Result<Membrane, CasesError> {
+    serde_json::from_value(v).map_err(|e| phys("restore membrane", e))
+}
+
+/// Serializable dynamic state of a [`Scene`] (checkpoints).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct SceneState {
+    /// Scene name (checked on restore).
+    pub name: String,
+    /// Steps taken.
+    pub step: u64,
+    /// Fluid populations and fields.
+    pub fluid: lbm_core::SolverState,
+    /// Cell membrane (its serde form).
+    pub cell: Option<serde_json::Value>,
+    /// Soft particle membrane (its serde form).
+    pub soft_particle: Option<serde_json::Value>,
+    /// Rigid particle.
+    pub rigid_particle: Option<RigidBody2>,
+    /// Bond population state.
+    pub bonds: Option<adhesion_kinetics::PopulationState>,
+}
