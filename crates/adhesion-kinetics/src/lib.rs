@@ -15,8 +15,8 @@
 //! - Spring force on the body `F = −σ (y − λ) n`, n the wall normal into the fluid, λ = y_cr/2
 //!   ([`BondSpring`]), split to the element's vertices: a stretched bond pulls the body toward the wall.
 //! - Rates behind the [`RateLaw`] trait: [`Dembo`] (slip, ideal, catch via σ versus σ_ts), [`Bell`],
-//!   [`ConstantRates`]; per-step probabilities `P = 1 − exp(−kΔt)`, with `kΔt` bounded by a documented accuracy
-//!   limit ([`KineticsOptions::max_k_dt`]).
+//!   [`ConstantRates`], or a run-time choice [`RateModel`]; per-step probabilities `P = 1 − exp(−kΔt)`,
+//!   with `kΔt` bounded by a documented accuracy limit ([`KineticsOptions::max_k_dt`]).
 //! - Modes ([`KineticsMode`]): `Kinetic(law)`, `Permanent` (infinite strength, the study's σ = ∞: bonds form
 //!   when in range and never break, no rates), `Off` (nothing at all).
 //!
@@ -79,7 +79,7 @@ pub use error::AdhesionError;
 pub use events::{BondEvent, EventKind, EventLog, StepReport};
 pub use ligand::{Ligand, LigandPattern, ligands_from_density};
 pub use population::{BondPopulation, BondState, KineticsMode, KineticsOptions, PopulationState};
-pub use rate_law::{Bell, BondRegime, ConstantRates, Dembo, RateLaw, step_probability};
+pub use rate_law::{Bell, BondRegime, ConstantRates, Dembo, RateLaw, RateModel, step_probability};
 pub use rng::CounterRng;
 pub use spring::BondSpring;
 pub use substrate::{Substrate, Wall};

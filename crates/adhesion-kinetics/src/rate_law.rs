@@ -230,6 +230,64 @@ impl RateLaw for ConstantRates {
     }
 }
 
+/// A run-time choice among the crate's laws (e.g. read from a scene config, physics.md §10 item 2), with
+/// static dispatch by `match`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum RateModel {
+    /// [`Dembo`] spring model.
+    Dembo(Dembo),
+    /// [`Bell`] model.
+    Bell(Bell),
+    /// [`ConstantRates`].
+    Constant(ConstantRates),
+}
+
+impl RateLaw for RateModel {
+    #[inline]
+    fn k_on(&self, stretch: f64, sigma: f64) -> f64 {
+        match self {
+            RateModel::Dembo(l) => l.k_on(stretch, sigma),
+            RateModel::Bell(l) => l.k_on(stretch, sigma),
+            RateModel::Constant(l) => l.k_on(stretch, sigma),
+        }
+    }
+
+    #[inline]
+    fn k_off(&self, stretch: f64, sigma: f64) -> f64 {
+        match self {
+            RateModel::Dembo(l) => l.k_off(stretch, sigma),
+            RateModel::Bell(l) => l.k_off(stretch, sigma),
+            RateModel::Constant(l) => l.k_off(stretch, sigma),
+        }
+    }
+
+    fn validate(&self) -> Result<(), AdhesionError> {
+        match self {
+            RateModel::Dembo(l) => l.validate(),
+            RateModel::Bell(l) => l.validate(),
+            RateModel::Constant(l) => l.validate(),
+        }
+    }
+}
+
+/// Boxed laws (including `Box<dyn RateLaw>`) are laws: one virtual call per ligand per step.
+impl<R: RateLaw + ?Sized> RateLaw for Box<R> {
+    #[inline]
+    fn k_on(&self, stretch: f64, sigma: f64) -> f64 {
+        (**self).k_on(stretch, sigma)
+    }
+
+    #[inline]
+    fn k_off(&self, stretch: f64, sigma: f64) -> f64 {
+        (**self).k_off(stretch, sigma)
+    }
+
+    fn validate(&self) -> Result<(), AdhesionError> {
+        (**self).validate()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -267,6 +325,27 @@ mod tests {
         assert!((k - 2.0 * 0.75f64.exp()).abs() < 1e-14, "Bell k_r = {k}");
         assert_eq!(b.k_off(-2.0, 3.0), k, "|F| enters [assumption]");
         assert_eq!(b.k_on(7.0, 3.0), 0.0);
+    }
+
+    #[test]
+    fn rate_model_and_boxed_laws_dispatch_to_the_wrapped_law() {
+        let d = Dembo::new(3.0, 2.0, 0.4, 1.5).unwrap();
+        let b = Bell::new(1.0, 2.0, 0.5, 4.0).unwrap();
+        let m = [RateModel::Dembo(d), RateModel::Bell(b)];
+        let boxed: [Box<dyn RateLaw>; 2] = [Box::new(d), Box::new(b)];
+        for &(dy, sigma) in &[(0.0, 1.0), (0.7, 2.0), (-1.2, 0.3)] {
+            assert_eq!(m[0].k_on(dy, sigma), d.k_on(dy, sigma));
+            assert_eq!(m[0].k_off(dy, sigma), d.k_off(dy, sigma));
+            assert_eq!(m[1].k_off(dy, sigma), b.k_off(dy, sigma));
+            assert_eq!(boxed[0].k_off(dy, sigma), d.k_off(dy, sigma));
+            assert_eq!(boxed[1].k_on(dy, sigma), b.k_on(dy, sigma));
+        }
+        let bad = RateModel::Constant(ConstantRates {
+            k_on: f64::NAN,
+            k_off: 0.0,
+        });
+        assert!(bad.validate().is_err());
+        assert!((Box::new(bad) as Box<dyn RateLaw>).validate().is_err());
     }
 
     #[test]
