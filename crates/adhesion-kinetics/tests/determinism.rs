@@ -201,6 +201,12 @@ fn json_checkpoint_round_trips_and_continues_identically() {
     let back: KineticsMode<Dembo> =
         serde_json::from_str(&serde_json::to_string(&mode).unwrap()).unwrap();
     assert_eq!(back, mode);
+    let model = adhesion_kinetics::RateModel::Bell(
+        adhesion_kinetics::Bell::new(0.1, 0.01, 0.5, 1.0).unwrap(),
+    );
+    let back: adhesion_kinetics::RateModel =
+        serde_json::from_str(&serde_json::to_string(&model).unwrap()).unwrap();
+    assert_eq!(back, model);
     let wall = Substrate::channel(0.0, 60.0).unwrap();
     let back: Substrate = serde_json::from_str(&serde_json::to_string(&wall).unwrap()).unwrap();
     assert_eq!(back, wall);
