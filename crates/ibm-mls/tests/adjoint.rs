@@ -100,7 +100,7 @@ fn check<K: Kernel>(
         let tq_g: f64 = grid_f
             .iter()
             .enumerate()
-            .map(|(k, g)| ((k % SHAPE.nx) as f64 * g.y - (k / SHAPE.nx) as f64 * g.x))
+            .map(|(k, g)| (k % SHAPE.nx) as f64 * g.y - (k / SHAPE.nx) as f64 * g.x)
             .sum();
         prop_assert!(
             (tq_m - tq_g).abs() < 1e-10 * (1.0 + tq_m.abs()),
@@ -142,7 +142,8 @@ fn epsilon_coefficients_keep_adjointness_and_conservation() {
         })
         .collect();
     for seed in 0..5 {
-        for spreading in [ibm_mls::Spreading::Epsilon] {
+        {
+            let spreading = ibm_mls::Spreading::Epsilon;
             let cfg = IbmConfig {
                 spreading,
                 ..IbmConfig::default()
