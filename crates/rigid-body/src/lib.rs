@@ -105,3 +105,8 @@ pub type Vec2 = nalgebra::Vector2<f64>;
 pub type Pt2 = nalgebra::Point2<f64>;
 /// 2D rigid transform (nalgebra `Isometry2<f64>`): the pose `x = c + R(θ) r`.
 pub type Iso2 = nalgebra::Isometry2<f64>;
+
+/// The README example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -343,7 +343,7 @@ fn free_cylinder_in_couette_spins_at_half_shear_rate_probe_loads() {
 }
 
 #[test]
-#[ignore = "finer and longer: R = 7.5 (47 markers), D/W = 0.1, Re_p = 0.05, 12 viscous times (17k steps on 300×151 nodes); about 3-4 min in release on a shared 2-core machine"]
+#[ignore = "finer and longer: R = 7.5 (47 markers), D/W = 0.1, Re_p = 0.05, 12 viscous times (16k steps on 300×151 nodes, twice); 1-4 min in release on a shared 2-core machine"]
 fn free_cylinder_in_couette_fine() {
     for method in [LoadMethod::ReactionPlusInternal, LoadMethod::Probe] {
         check(
