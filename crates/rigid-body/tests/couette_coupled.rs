@@ -19,7 +19,7 @@ use ibm_mls::{
 };
 use lbm_core::boundary::{Edge, ZouHeWall};
 use lbm_core::{Bgk, Guo, Lattice, Solver, Threads};
-use rigid_body::{InternalMomentumRate, Pt2, RigidBody2, Shape2, Vec2};
+use rigid_body::{InternalFluid, InternalMomentumRate, Pt2, RigidBody2, Shape2, Vec2};
 
 /// One-step borrowing adapter of a rigid body to the IBM (the pattern of style.md §1).
 struct RigidMarkers<'a> {
@@ -51,6 +51,12 @@ enum LoadMethod {
     /// Direct-forcing reaction plus the rate of change of the enclosed fluid momentum (Kempe & Fröhlich 2012):
     /// the outer-surface load, true mass.
     ReactionPlusInternal,
+    /// Bare direct-forcing reaction with the rigid-body approximation of the internal fluid (Uhlmann 2005):
+    /// effective mass m(1 − ρ_f/ρ_p). Singular for a neutrally buoyant body, so used with a heavier one.
+    /// Measured here (R = 4, MLS exponential kernel, 3 multi-direct iterations): unstable at ρ_p/ρ_f = 1.5 and
+    /// 3, stable from 4: the forcing shell reaches ~1.5 Δx outside the markers, so the fluid that follows the
+    /// body within one step is heavier than the enclosed fluid the approximation subtracts.
+    ReactionRigidBodyApproximation,
 }
 
 struct Case {
@@ -63,6 +69,8 @@ struct Case {
     /// Steps, in units of the viscous time D²/ν.
     viscous_times: f64,
     method: LoadMethod,
+    /// ρ_p/ρ_f for [`LoadMethod::ReactionRigidBodyApproximation`] (the other methods are neutrally buoyant).
+    density_ratio: f64,
 }
 
 struct Outcome {
@@ -107,8 +115,18 @@ fn run(case: &Case) -> Outcome {
         .unwrap();
 
     let centre = Pt2::new(0.5 * nx as f64, 0.5 * h);
+    let density_rba = case.density_ratio;
+    let (density, internal_fluid) = match case.method {
+        // neutrally buoyant, ρ_p = ρ0; loads are outer-surface loads
+        LoadMethod::Probe | LoadMethod::ReactionPlusInternal => (1.0, InternalFluid::Excluded),
+        LoadMethod::ReactionRigidBodyApproximation => (
+            density_rba,
+            InternalFluid::RigidBodyApproximation { fluid_density: 1.0 },
+        ),
+    };
     let mut body = RigidBody2::builder(Shape2::disk(case.radius).unwrap())
-        .density(1.0) // neutrally buoyant, ρ_p = ρ0
+        .density(density)
+        .internal_fluid(internal_fluid)
         .centroid(centre)
         .spacing(1.0)
         .build()
@@ -196,6 +214,9 @@ fn run(case: &Case) -> Outcome {
                     *f = ld.force();
                 }
                 body.accumulate_marker_forces(&element_forces).unwrap();
+            }
+            LoadMethod::ReactionRigidBodyApproximation => {
+                body.accumulate_marker_forces(&reactions).unwrap();
             }
             LoadMethod::ReactionPlusInternal => {
                 body.accumulate_marker_forces(&reactions).unwrap();
@@ -320,6 +341,7 @@ fn free_cylinder_in_couette_spins_at_half_shear_rate_reaction_loads() {
             tau: 1.0,
             viscous_times: 10.0,
             method: LoadMethod::ReactionPlusInternal,
+            density_ratio: 1.0,
         },
         "CI reaction + internal momentum",
         5e-4,
@@ -336,16 +358,44 @@ fn free_cylinder_in_couette_spins_at_half_shear_rate_probe_loads() {
             tau: 1.0,
             viscous_times: 10.0,
             method: LoadMethod::Probe,
+            density_ratio: 1.0,
         },
         "CI probe",
         5e-3,
     );
 }
 
+/// Density ratio of the rigid-body-approximation case (stable from about 4 at R = 4; see
+/// [`LoadMethod::ReactionRigidBodyApproximation`]).
+const DENSITY_RATIO_RBA: f64 = 5.0;
+
+/// Not neutrally buoyant (ρ_p/ρ = DENSITY_RATIO_RBA): the steady spin at Re_p → 0 does not depend on density, so the same
+/// ω = −γ̇/2 must come out of the bare reaction with the rigid-body approximation m(1 − ρ_f/ρ_p).
 #[test]
-#[ignore = "finer and longer: R = 7.5 (47 markers), D/W = 0.1, Re_p = 0.05, 12 viscous times (16k steps on 300×151 nodes, twice); 1-4 min in release on a shared 2-core machine"]
+fn heavier_cylinder_with_rigid_body_approximation_spins_at_half_shear_rate() {
+    check(
+        &Case {
+            radius: 4.0,
+            width_over_d: 8.0,
+            re_p: 0.1,
+            tau: 1.0,
+            viscous_times: 10.0,
+            method: LoadMethod::ReactionRigidBodyApproximation,
+            density_ratio: DENSITY_RATIO_RBA,
+        },
+        &format!("CI reaction, rigid-body approximation, ρ_p/ρ = {DENSITY_RATIO_RBA}"),
+        5e-4,
+    );
+}
+
+#[test]
+#[ignore = "finer and longer: R = 7.5 (47 markers), D/W = 0.1, Re_p = 0.05, 12 viscous times (16k steps on 300×151 nodes, three load methods); 1-4 min in release on a shared 2-core machine"]
 fn free_cylinder_in_couette_fine() {
-    for method in [LoadMethod::ReactionPlusInternal, LoadMethod::Probe] {
+    for method in [
+        LoadMethod::ReactionPlusInternal,
+        LoadMethod::Probe,
+        LoadMethod::ReactionRigidBodyApproximation,
+    ] {
         check(
             &Case {
                 radius: 7.5,
@@ -354,6 +404,11 @@ fn free_cylinder_in_couette_fine() {
                 tau: 1.0,
                 viscous_times: 12.0,
                 method,
+                density_ratio: if method == LoadMethod::ReactionRigidBodyApproximation {
+                    DENSITY_RATIO_RBA
+                } else {
+                    1.0
+                },
             },
             "fine",
             5e-3,
