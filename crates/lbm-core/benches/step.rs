@@ -13,7 +13,10 @@ use std::hint::black_box;
 const SIZES: [(usize, usize); 3] = [(600, 60), (2000, 1000), (4000, 2000)];
 
 fn pool(n: usize) -> rayon::ThreadPool {
-    rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("thread pool")
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .expect("thread pool")
 }
 
 fn solver<C: Collision, F: Forcing>(c: C, f: F, nx: usize, ny: usize) -> Solver<C, F> {
@@ -25,15 +28,26 @@ fn solver<C: Collision, F: Forcing>(c: C, f: F, nx: usize, ny: usize) -> Solver<
     s
 }
 
-fn bench_kind<C: Collision, F: Forcing>(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>, name: &str, c: C, f: F) {
+fn bench_kind<C: Collision, F: Forcing>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    c: C,
+    f: F,
+) {
     for (nx, ny) in SIZES {
         for threads in [1usize, 2] {
             let p = pool(threads);
-            let mut s = solver(c, f, nx, ny).with_threads(if threads == 1 { Threads::Serial } else { Threads::Rayon });
-            g.throughput(Throughput::Elements((nx * ny) as u64));
-            g.bench_with_input(BenchmarkId::new(format!("{name}/{threads}t"), format!("{nx}x{ny}")), &(), |b, _| {
-                p.install(|| b.iter(|| s.step().expect("step")))
+            let mut s = solver(c, f, nx, ny).with_threads(if threads == 1 {
+                Threads::Serial
+            } else {
+                Threads::Rayon
             });
+            g.throughput(Throughput::Elements((nx * ny) as u64));
+            g.bench_with_input(
+                BenchmarkId::new(format!("{name}/{threads}t"), format!("{nx}x{ny}")),
+                &(),
+                |b, _| p.install(|| b.iter(|| s.step().expect("step"))),
+            );
         }
     }
 }
@@ -51,7 +65,8 @@ fn roofline(c: &mut Criterion) {
                     use rayon::prelude::*;
                     let scale = black_box(1.000_000_1);
                     for a in arrays.iter_mut() {
-                        a.par_chunks_mut(1 << 15).for_each(|c| c.iter_mut().for_each(|v| *v *= scale));
+                        a.par_chunks_mut(1 << 15)
+                            .for_each(|c| c.iter_mut().for_each(|v| *v *= scale));
                     }
                 })
             })

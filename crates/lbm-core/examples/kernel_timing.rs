@@ -6,12 +6,31 @@ use lbm_core::{Bgk, Lattice, NoForce, Solver, Threads};
 use std::time::Instant;
 
 fn main() {
-    let a: Vec<usize> = std::env::args().skip(1).map(|s| s.parse().expect("integer argument")).collect();
-    let (nx, ny, steps, threads) = (a.first().copied().unwrap_or(4000), a.get(1).copied().unwrap_or(2000), a.get(2).copied().unwrap_or(20), a.get(3).copied().unwrap_or(2));
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
-    let mut s = Solver::new(Lattice::periodic(nx, ny), Bgk::new(0.8).expect("tau"), NoForce)
-        .expect("solver")
-        .with_threads(if threads == 1 { Threads::Serial } else { Threads::Rayon });
+    let a: Vec<usize> = std::env::args()
+        .skip(1)
+        .map(|s| s.parse().expect("integer argument"))
+        .collect();
+    let (nx, ny, steps, threads) = (
+        a.first().copied().unwrap_or(4000),
+        a.get(1).copied().unwrap_or(2000),
+        a.get(2).copied().unwrap_or(20),
+        a.get(3).copied().unwrap_or(2),
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool");
+    let mut s = Solver::new(
+        Lattice::periodic(nx, ny),
+        Bgk::new(0.8).expect("tau"),
+        NoForce,
+    )
+    .expect("solver")
+    .with_threads(if threads == 1 {
+        Threads::Serial
+    } else {
+        Threads::Rayon
+    });
     s.set_check_interval(0);
     let mut runs = Vec::new();
     pool.install(|| {
@@ -24,5 +43,8 @@ fn main() {
     });
     let mut sorted = runs.clone();
     sorted.sort_by(f64::total_cmp);
-    println!("RESULT lbm-core bgk nx={nx} ny={ny} threads={threads} mlups={:.1} runs={runs:.1?}", sorted[2]);
+    println!(
+        "RESULT lbm-core bgk nx={nx} ny={ny} threads={threads} mlups={:.1} runs={runs:.1?}",
+        sorted[2]
+    );
 }

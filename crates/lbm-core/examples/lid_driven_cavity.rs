@@ -37,11 +37,18 @@ const GHIA_U: [(f64, f64); 17] = [
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().map(|a| a.parse()).transpose()?.unwrap_or(129);
-    let out = args.next().unwrap_or_else(|| "lid_driven_cavity.csv".into());
+    let out = args
+        .next()
+        .unwrap_or_else(|| "lid_driven_cavity.csv".into());
     let (re, u_lid) = (100.0, 0.1);
     let nu = u_lid * (n - 1) as f64 / re;
     let tau = 3.0 * nu + 0.5;
-    let lat = Lattice { nx: n, ny: n, periodic_x: false, periodic_y: false };
+    let lat = Lattice {
+        nx: n,
+        ny: n,
+        periodic_x: false,
+        periodic_y: false,
+    };
     let mut s = Solver::new(lat, Trt::with_tau(tau)?, NoForce)?;
     s.add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(u_lid, 0.0))))?;
     for e in [Edge::South, Edge::West, Edge::East] {
@@ -49,13 +56,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     // Run to steady state: stop when the centre-line profile changes by < 1e-7 U per 1000 steps.
     let mid = n / 2;
-    let profile = |s: &Solver<Trt, NoForce>| (0..n).map(|j| s.velocity()[lat.index(mid, j)].x).collect::<Vec<_>>();
+    let profile = |s: &Solver<Trt, NoForce>| {
+        (0..n)
+            .map(|j| s.velocity()[lat.index(mid, j)].x)
+            .collect::<Vec<_>>()
+    };
     let mut last = vec![0.0; n];
     for k in 0..1000 {
         s.run(1000)?;
         s.compute_macroscopic();
         let p = profile(&s);
-        let change = p.iter().zip(&last).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / u_lid;
+        let change = p
+            .iter()
+            .zip(&last)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            / u_lid;
         last = p;
         if change < 1e-7 {
             eprintln!("steady after {} steps (τ = {tau:.4})", (k + 1) * 1000);
@@ -63,13 +79,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let mut w = std::io::BufWriter::new(std::fs::File::create(&out)?);
-    writeln!(w, "# lid-driven cavity, Re = 100, N = {n}, TRT tau = {tau:.5}; reference: Ghia, Ghia & Shin 1982")?;
+    writeln!(
+        w,
+        "# lid-driven cavity, Re = 100, N = {n}, TRT tau = {tau:.5}; reference: Ghia, Ghia & Shin 1982"
+    )?;
     writeln!(w, "line,coordinate,velocity_over_U")?;
     for j in 0..n {
-        writeln!(w, "vertical_u,{:.6},{:.6}", j as f64 / (n - 1) as f64, s.velocity()[lat.index(mid, j)].x / u_lid)?;
+        writeln!(
+            w,
+            "vertical_u,{:.6},{:.6}",
+            j as f64 / (n - 1) as f64,
+            s.velocity()[lat.index(mid, j)].x / u_lid
+        )?;
     }
     for i in 0..n {
-        writeln!(w, "horizontal_v,{:.6},{:.6}", i as f64 / (n - 1) as f64, s.velocity()[lat.index(i, mid)].y / u_lid)?;
+        writeln!(
+            w,
+            "horizontal_v,{:.6},{:.6}",
+            i as f64 / (n - 1) as f64,
+            s.velocity()[lat.index(i, mid)].y / u_lid
+        )?;
     }
     // Compare with Ghia's points (linear interpolation of our profile).
     let mut worst: f64 = 0.0;
@@ -77,7 +106,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let pos = y * (n - 1) as f64;
         let j0 = (pos.floor() as usize).min(n - 2);
         let t = pos - j0 as f64;
-        let u = ((1.0 - t) * s.velocity()[lat.index(mid, j0)].x + t * s.velocity()[lat.index(mid, j0 + 1)].x) / u_lid;
+        let u = ((1.0 - t) * s.velocity()[lat.index(mid, j0)].x
+            + t * s.velocity()[lat.index(mid, j0 + 1)].x)
+            / u_lid;
         writeln!(w, "ghia_vertical_u,{y:.4},{u_ref:.5}")?;
         worst = worst.max((u - u_ref).abs());
     }

@@ -47,7 +47,11 @@ fn check_tau(tau: f64) -> Result<(), LbmError> {
     if tau.is_finite() && tau > 0.5 && tau <= TAU_MAX {
         Ok(())
     } else {
-        Err(LbmError::RelaxationTime { tau, min: 0.5, max: TAU_MAX })
+        Err(LbmError::RelaxationTime {
+            tau,
+            min: 0.5,
+            max: TAU_MAX,
+        })
     }
 }
 
@@ -79,7 +83,10 @@ impl Collision for Bgk {
     }
     #[inline(always)]
     fn rates(&self) -> Rates {
-        Rates { even: self.omega, odd: self.omega }
+        Rates {
+            even: self.omega,
+            odd: self.omega,
+        }
     }
 }
 
@@ -110,7 +117,11 @@ impl Trt {
             return Err(LbmError::MagicParameter { lambda });
         }
         let tau_minus = lambda / (tau - 0.5) + 0.5;
-        Ok(Self { omega_plus: 1.0 / tau, omega_minus: 1.0 / tau_minus, lambda })
+        Ok(Self {
+            omega_plus: 1.0 / tau,
+            omega_minus: 1.0 / tau_minus,
+            lambda,
+        })
     }
 
     /// TRT with Λ = 3/16.
@@ -143,7 +154,10 @@ impl Collision for Trt {
     }
     #[inline(always)]
     fn rates(&self) -> Rates {
-        Rates { even: self.omega_plus, odd: self.omega_minus }
+        Rates {
+            even: self.omega_plus,
+            odd: self.omega_minus,
+        }
     }
 }
 
@@ -170,9 +184,15 @@ mod tests {
     #[test]
     fn tau_limits_are_refused() {
         for tau in [0.5, 0.3, f64::NAN, f64::INFINITY, TAU_MAX * 1.01] {
-            assert!(matches!(Bgk::new(tau), Err(LbmError::RelaxationTime { .. })), "tau {tau}");
+            assert!(
+                matches!(Bgk::new(tau), Err(LbmError::RelaxationTime { .. })),
+                "tau {tau}"
+            );
         }
         assert!(Bgk::new(0.501).is_ok() && Bgk::new(TAU_MAX).is_ok());
-        assert!(matches!(Trt::new(1.0, 0.0), Err(LbmError::MagicParameter { .. })));
+        assert!(matches!(
+            Trt::new(1.0, 0.0),
+            Err(LbmError::MagicParameter { .. })
+        ));
     }
 }

@@ -80,7 +80,11 @@ mod tests {
             } else {
                 (2.0 * i as f64 - 9.0) * std::f64::consts::FRAC_PI_4
             };
-            let n = if i <= 4 { 1.0 } else { std::f64::consts::SQRT_2 };
+            let n = if i <= 4 {
+                1.0
+            } else {
+                std::f64::consts::SQRT_2
+            };
             assert!((C[i][0] as f64 - n * ang.cos()).abs() < 1e-12, "e_{i} x");
             assert!((C[i][1] as f64 - n * ang.sin()).abs() < 1e-12, "e_{i} y");
         }

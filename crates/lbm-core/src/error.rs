@@ -22,7 +22,9 @@ pub enum LbmError {
         lambda: f64,
     },
     /// A prescribed or initial velocity exceeds the lattice Mach limit.
-    #[error("lattice Mach number {mach:.4} (|u| = {speed:.4e}) of {what} exceeds the limit {limit}")]
+    #[error(
+        "lattice Mach number {mach:.4} (|u| = {speed:.4e}) of {what} exceeds the limit {limit}"
+    )]
     MachNumber {
         /// Which input carried the velocity.
         what: &'static str,

@@ -66,7 +66,10 @@ impl PdfField {
     #[inline(always)]
     fn stream_slot(&self, q: usize, i: isize, j: isize) -> (usize, usize) {
         if self.swapped {
-            (OPPOSITE[q], self.offset(i - C[q][0] as isize, j - C[q][1] as isize))
+            (
+                OPPOSITE[q],
+                self.offset(i - C[q][0] as isize, j - C[q][1] as isize),
+            )
         } else {
             (q, self.offset(i, j))
         }

@@ -37,15 +37,23 @@ pub(crate) fn row<C: Collision, F: Forcing, const ODD: bool>(
     let rates = collision.rates();
     for i in 0..n {
         let mut f: [f64; Q] = if ODD {
-            [s0[i], s3[i], s4[i], s1[i], s2[i], s7[i], s8[i], s5[i], s6[i]]
+            [
+                s0[i], s3[i], s4[i], s1[i], s2[i], s7[i], s8[i], s5[i], s6[i],
+            ]
         } else {
-            [s0[i], s1[i], s2[i], s3[i], s4[i], s5[i], s6[i], s7[i], s8[i]]
+            [
+                s0[i], s1[i], s2[i], s3[i], s4[i], s5[i], s6[i], s7[i], s8[i],
+            ]
         };
         let rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
         let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
         let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
         let inv = 1.0 / rho;
-        let (fx, fy) = if F::ENABLED { (force[i].x, force[i].y) } else { (0.0, 0.0) };
+        let (fx, fy) = if F::ENABLED {
+            (force[i].x, force[i].y)
+        } else {
+            (0.0, 0.0)
+        };
         let ux = (jx + F::VELOCITY_SHIFT * fx) * inv;
         let uy = (jy + F::VELOCITY_SHIFT * fy) * inv;
         collision.collide(&mut f, rho, ux, uy);
@@ -84,7 +92,12 @@ pub(crate) fn row<C: Collision, F: Forcing, const ODD: bool>(
 /// offset as for the kernel: `SWAPPED` reads `f_q = s[q̄][i]` (state before an odd step), else
 /// `f_q = s[q][i]`.
 #[inline(always)]
-pub(crate) fn moments_row<F: Forcing, const SWAPPED: bool>(s: [&[f64]; Q], force: &[Vec2], rho: &mut [f64], u: &mut [Vec2]) {
+pub(crate) fn moments_row<F: Forcing, const SWAPPED: bool>(
+    s: [&[f64]; Q],
+    force: &[Vec2],
+    rho: &mut [f64],
+    u: &mut [Vec2],
+) {
     let n = rho.len();
     let u = &mut u[..n];
     let [s0, s1, s2, s3, s4, s5, s6, s7, s8] = s;
@@ -93,16 +106,27 @@ pub(crate) fn moments_row<F: Forcing, const SWAPPED: bool>(s: [&[f64]; Q], force
     let force = if F::ENABLED { &force[..n] } else { force };
     for i in 0..n {
         let f: [f64; Q] = if SWAPPED {
-            [s0[i], s3[i], s4[i], s1[i], s2[i], s7[i], s8[i], s5[i], s6[i]]
+            [
+                s0[i], s3[i], s4[i], s1[i], s2[i], s7[i], s8[i], s5[i], s6[i],
+            ]
         } else {
-            [s0[i], s1[i], s2[i], s3[i], s4[i], s5[i], s6[i], s7[i], s8[i]]
+            [
+                s0[i], s1[i], s2[i], s3[i], s4[i], s5[i], s6[i], s7[i], s8[i],
+            ]
         };
         let r = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
         let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
         let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
-        let (fx, fy) = if F::ENABLED { (force[i].x, force[i].y) } else { (0.0, 0.0) };
+        let (fx, fy) = if F::ENABLED {
+            (force[i].x, force[i].y)
+        } else {
+            (0.0, 0.0)
+        };
         let inv = 1.0 / r;
         rho[i] = r;
-        u[i] = Vec2::new((jx + F::VELOCITY_SHIFT * fx) * inv, (jy + F::VELOCITY_SHIFT * fy) * inv);
+        u[i] = Vec2::new(
+            (jx + F::VELOCITY_SHIFT * fx) * inv,
+            (jy + F::VELOCITY_SHIFT * fy) * inv,
+        );
     }
 }

@@ -23,12 +23,22 @@ pub struct Lattice {
 impl Lattice {
     /// A lattice periodic along both axes.
     pub fn periodic(nx: usize, ny: usize) -> Self {
-        Self { nx, ny, periodic_x: true, periodic_y: true }
+        Self {
+            nx,
+            ny,
+            periodic_x: true,
+            periodic_y: true,
+        }
     }
 
     /// A channel: periodic along x (if `periodic_x`), walls at `j = 0` and `j = ny − 1`.
     pub fn channel(nx: usize, ny: usize, periodic_x: bool) -> Self {
-        Self { nx, ny, periodic_x, periodic_y: false }
+        Self {
+            nx,
+            ny,
+            periodic_x,
+            periodic_y: false,
+        }
     }
 
     /// Number of nodes, `nx · ny`.

@@ -72,7 +72,14 @@ impl<C: Collision, F: Forcing> std::fmt::Debug for Solver<C, F> {
             .field("forcing", &F::NAME)
             .field("tau", &self.collision.tau())
             .field("step", &self.step)
-            .field("boundaries", &self.boundaries.iter().map(|b| (b.name(), b.edge())).collect::<Vec<_>>())
+            .field(
+                "boundaries",
+                &self
+                    .boundaries
+                    .iter()
+                    .map(|b| (b.name(), b.edge()))
+                    .collect::<Vec<_>>(),
+            )
             .finish()
     }
 }
@@ -90,7 +97,9 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             return Err(LbmError::GridTooSmall {
                 nx,
                 ny,
-                reason: format!("need at least {min_x} × {min_y} nodes for these periodicity flags"),
+                reason: format!(
+                    "need at least {min_x} × {min_y} nodes for these periodicity flags"
+                ),
             });
         }
         let n = lattice.len();
@@ -162,13 +171,21 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     fn check_speed(&self, what: &'static str, speed: f64) -> Result<(), LbmError> {
         let mach = speed / CS2.sqrt();
         if !mach.is_finite() || mach > self.mach_limit {
-            return Err(LbmError::MachNumber { what, speed, mach, limit: self.mach_limit });
+            return Err(LbmError::MachNumber {
+                what,
+                speed,
+                mach,
+                limit: self.mach_limit,
+            });
         }
         Ok(())
     }
 
     fn kind_of(&self, edge: Edge) -> Option<BoundaryKind> {
-        self.boundaries.iter().find(|b| b.edge() == edge).map(|b| b.kind())
+        self.boundaries
+            .iter()
+            .find(|b| b.edge() == edge)
+            .map(|b| b.kind())
     }
 
     /// Check every edge of a non-periodic axis has a boundary, fix who owns the corners, and
@@ -204,10 +221,18 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             let span = if edge.is_x_normal() {
                 let start = usize::from(!lat.periodic_y && south_on_node);
                 let end = len - usize::from(!lat.periodic_y && north_on_node);
-                EdgeSpan { start, end, corners: [false, false] }
+                EdgeSpan {
+                    start,
+                    end,
+                    corners: [false, false],
+                }
             } else {
                 let corners = both_closed && b.kind() == BoundaryKind::OnNodeWall;
-                EdgeSpan { start: 0, end: len, corners: [corners, corners] }
+                EdgeSpan {
+                    start: 0,
+                    end: len,
+                    corners: [corners, corners],
+                }
             };
             b.rebuild(&lat, span)?;
         }
@@ -220,13 +245,20 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     /// Set every node to equilibrium f = f^eq(ρ, u) with `(ρ, u) = init(i, j)`; the body force
     /// is left as it is. Errors on a non-positive or non-finite density or a velocity beyond the
     /// Mach limit (the first offending node is named through the error's speed).
-    pub fn initialize_equilibrium(&mut self, mut init: impl FnMut(usize, usize) -> (f64, Vec2)) -> Result<(), LbmError> {
+    pub fn initialize_equilibrium(
+        &mut self,
+        mut init: impl FnMut(usize, usize) -> (f64, Vec2),
+    ) -> Result<(), LbmError> {
         let lat = self.lattice;
         for j in 0..lat.ny {
             for i in 0..lat.nx {
                 let (rho, u) = init(i, j);
                 if !(rho.is_finite() && rho > 0.0) {
-                    return Err(LbmError::NonFinite { step: self.step, x: i, y: j });
+                    return Err(LbmError::NonFinite {
+                        step: self.step,
+                        x: i,
+                        y: j,
+                    });
                 }
                 self.check_speed("initial velocity", u.norm())?;
                 let mut f = [0.0; Q];
@@ -251,7 +283,8 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             self.run_kernel::<false>();
         }
         self.pdfs.swapped = !self.pdfs.swapped;
-        self.pdfs.exchange_periodic(self.lattice.periodic_x, self.lattice.periodic_y);
+        self.pdfs
+            .exchange_periodic(self.lattice.periodic_x, self.lattice.periodic_y);
         for b in &mut self.boundaries {
             b.apply(&mut self.pdfs, &self.force, &self.lattice);
         }
@@ -314,7 +347,17 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
                 let mut it7 = d7.chunks_mut(w).skip(o[7].0);
                 let mut it8 = d8.chunks_mut(w).skip(o[8].0);
                 for fr in force.chunks(nx).take(ny) {
-                    let (Some(r0), Some(r1), Some(r2), Some(r3), Some(r4), Some(r5), Some(r6), Some(r7), Some(r8)) = (
+                    let (
+                        Some(r0),
+                        Some(r1),
+                        Some(r2),
+                        Some(r3),
+                        Some(r4),
+                        Some(r5),
+                        Some(r6),
+                        Some(r7),
+                        Some(r8),
+                    ) = (
                         it0.next(),
                         it1.next(),
                         it2.next(),
@@ -324,7 +367,8 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
                         it6.next(),
                         it7.next(),
                         it8.next(),
-                    ) else {
+                    )
+                    else {
                         unreachable!("storage has ny + 2 rows")
                     };
                     call!(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr);
@@ -372,18 +416,31 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         let force = &self.force;
         let row_slices = |j: usize| -> [&[f64]; Q] {
             std::array::from_fn(|k| {
-                let (dy, dx) = if SWAPPED { ((1 + C[k][1]) as usize, (1 + C[k][0]) as usize) } else { (1, 1) };
+                let (dy, dx) = if SWAPPED {
+                    ((1 + C[k][1]) as usize, (1 + C[k][0]) as usize)
+                } else {
+                    (1, 1)
+                };
                 let start = (j + dy) * w + dx;
                 &data[k][start..start + nx]
             })
         };
         let fill = |j: usize, rr: &mut [f64], ur: &mut [Vec2]| {
-            let fr = if F::ENABLED { &force[j * nx..(j + 1) * nx] } else { &force[..0] };
+            let fr = if F::ENABLED {
+                &force[j * nx..(j + 1) * nx]
+            } else {
+                &force[..0]
+            };
             kernel::moments_row::<F, SWAPPED>(row_slices(j), fr, rr, ur);
         };
         match self.threads {
             Threads::Serial => {
-                for (j, (rr, ur)) in self.rho.chunks_mut(nx).zip(self.u.chunks_mut(nx)).enumerate() {
+                for (j, (rr, ur)) in self
+                    .rho
+                    .chunks_mut(nx)
+                    .zip(self.u.chunks_mut(nx))
+                    .enumerate()
+                {
                     fill(j, rr, ur);
                 }
             }
@@ -411,13 +468,21 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
                 let f = self.pdfs.node(i, j);
                 let r: f64 = f.iter().sum();
                 if !(r.is_finite() && r > 0.0) {
-                    return Err(LbmError::NonFinite { step: self.step, x: i, y: j });
+                    return Err(LbmError::NonFinite {
+                        step: self.step,
+                        x: i,
+                        y: j,
+                    });
                 }
                 let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
                 let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
                 let speed = (jx * jx + jy * jy).sqrt() / r;
                 if !speed.is_finite() {
-                    return Err(LbmError::NonFinite { step: self.step, x: i, y: j });
+                    return Err(LbmError::NonFinite {
+                        step: self.step,
+                        x: i,
+                        y: j,
+                    });
                 }
                 if speed > limit {
                     return Err(LbmError::MachNumber {
@@ -440,7 +505,11 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     pub fn deviatoric_stress(&self, i: usize, j: usize) -> Matrix2<f64> {
         let f = self.pdfs.node(i, j);
         let rho: f64 = f.iter().sum();
-        let fv = if F::ENABLED { self.force[self.lattice.index(i, j)] } else { Vec2::zeros() };
+        let fv = if F::ENABLED {
+            self.force[self.lattice.index(i, j)]
+        } else {
+            Vec2::zeros()
+        };
         let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
         let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
         let ux = (jx + F::VELOCITY_SHIFT * fv.x) / rho;
@@ -469,7 +538,13 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     /// Total mass Σ_nodes Σ_i f_i.
     pub fn mass(&self) -> f64 {
         let lat = self.lattice;
-        (0..lat.ny).map(|j| (0..lat.nx).map(|i| self.pdfs.node(i, j).iter().sum::<f64>()).sum::<f64>()).sum()
+        (0..lat.ny)
+            .map(|j| {
+                (0..lat.nx)
+                    .map(|i| self.pdfs.node(i, j).iter().sum::<f64>())
+                    .sum::<f64>()
+            })
+            .sum()
     }
 
     /// Lattice shape.
@@ -557,7 +632,9 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             || state.u.len() != n
             || state.pdfs.data.iter().any(|d| d.len() != storage)
         {
-            return Err(LbmError::StateMismatch("field lengths differ from the lattice".into()));
+            return Err(LbmError::StateMismatch(
+                "field lengths differ from the lattice".into(),
+            ));
         }
         self.step = state.step;
         self.pdfs = state.pdfs;

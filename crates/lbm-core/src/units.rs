@@ -55,7 +55,7 @@
 /// Default upper bound on the lattice Mach number `Ma = √3 u_lu` accepted by [`UnitConverter::new`].
 ///
 /// 0.1 keeps the `O(Ma²)` compressibility error of the weakly compressible LBM near 1 % (Krüger et al. 2017,
-/// *The Lattice Boltzmann Method*, §7.3 [literature]).
+/// *The Lattice Boltzmann Method*, §7.3 \[literature\]).
 pub const DEFAULT_MACH_LIMIT: f64 = 0.1;
 
 /// Lattice speed of sound `c_s = 1/√3` (D2Q9, lattice units).
@@ -474,6 +474,7 @@ mod tests {
     /// physics.md §2.1 table [derived]: (N_H, τ, u_max,lu, Δx [m], Δt [s], steps to t* = 5, k_s,lu, σ_lu).
     /// Values are printed to 3 significant figures, so the tolerance is 0.5 % (half a unit in the last digit
     /// relative to the smallest mantissa, 1.85).
+    #[allow(clippy::type_complexity)]
     const TABLE: [(usize, f64, f64, f64, f64, f64, f64, f64); 5] = [
         (60, 1.0, 2.78e-5, 125e-9, 2.17e-9, 1.1e7, 4.63e-3, 4.63e-4),
         (75, 1.0, 2.22e-5, 100e-9, 1.39e-9, 1.7e7, 3.70e-3, 3.70e-4),

@@ -19,9 +19,15 @@ const GHIA_U: [(f64, f64); 8] = [
 fn cavity_re100_centre_line_matches_ghia() {
     let (n, re, u_lid) = (65usize, 100.0, 0.1);
     let tau = 3.0 * u_lid * (n - 1) as f64 / re + 0.5;
-    let lat = Lattice { nx: n, ny: n, periodic_x: false, periodic_y: false };
+    let lat = Lattice {
+        nx: n,
+        ny: n,
+        periodic_x: false,
+        periodic_y: false,
+    };
     let mut s = Solver::new(lat, Trt::with_tau(tau).unwrap(), NoForce).unwrap();
-    s.add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(u_lid, 0.0)))).unwrap();
+    s.add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(u_lid, 0.0))))
+        .unwrap();
     for e in [Edge::South, Edge::West, Edge::East] {
         s.add_boundary(Box::new(ZouHeWall::no_slip(e))).unwrap();
     }
@@ -33,9 +39,14 @@ fn cavity_re100_centre_line_matches_ghia() {
         let pos = y * (n - 1) as f64;
         let j0 = pos.floor() as usize;
         let t = pos - j0 as f64;
-        let u = ((1.0 - t) * s.velocity()[lat.index(mid, j0)].x + t * s.velocity()[lat.index(mid, j0 + 1)].x) / u_lid;
+        let u = ((1.0 - t) * s.velocity()[lat.index(mid, j0)].x
+            + t * s.velocity()[lat.index(mid, j0 + 1)].x)
+            / u_lid;
         worst = worst.max((u - u_ref).abs());
     }
     eprintln!("cavity Re=100 N=65: max |u − u_Ghia|/U = {worst:.4}");
-    assert!(worst < 0.02, "max |u − u_Ghia|/U = {worst:.4} ≥ 0.02 at N = 65 (Ghia et al. 1982, Re = 100)");
+    assert!(
+        worst < 0.02,
+        "max |u − u_Ghia|/U = {worst:.4} ≥ 0.02 at N = 65 (Ghia et al. 1982, Re = 100)"
+    );
 }

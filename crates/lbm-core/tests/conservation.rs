@@ -23,16 +23,20 @@ fn single_node<C: Collision>(c: C, f: [f64; Q], force: Vec2) -> ([f64; Q], [f64;
 }
 
 fn pops() -> impl Strategy<Value = [f64; Q]> {
-    (0.8f64..1.2, -0.05f64..0.05, -0.05f64..0.05, proptest::array::uniform9(-0.005f64..0.005)).prop_map(
-        |(rho, ux, uy, noise)| {
+    (
+        0.8f64..1.2,
+        -0.05f64..0.05,
+        -0.05f64..0.05,
+        proptest::array::uniform9(-0.005f64..0.005),
+    )
+        .prop_map(|(rho, ux, uy, noise)| {
             let mut f = [0.0; Q];
             equilibrium(rho, ux, uy, &mut f);
             for q in 0..Q {
                 f[q] += noise[q] * rho;
             }
             f
-        },
-    )
+        })
 }
 
 proptest! {
@@ -126,8 +130,13 @@ proptest! {
 fn periodic_box_conserves_mass_and_momentum() {
     let lat = Lattice::periodic(13, 11);
     let mut s = Solver::new(lat, Bgk::new(0.7).unwrap(), NoForce).unwrap();
-    s.initialize_equilibrium(|i, j| (1.0 + 0.01 * ((i * j) % 5) as f64, Vec2::new(0.01 * (j % 3) as f64, -0.005 * (i % 4) as f64)))
-        .unwrap();
+    s.initialize_equilibrium(|i, j| {
+        (
+            1.0 + 0.01 * ((i * j) % 5) as f64,
+            Vec2::new(0.01 * (j % 3) as f64, -0.005 * (i % 4) as f64),
+        )
+    })
+    .unwrap();
     let total = |s: &Solver<Bgk, NoForce>| {
         let mut t = (0.0, 0.0, 0.0);
         for j in 0..lat.ny {
@@ -142,15 +151,24 @@ fn periodic_box_conserves_mass_and_momentum() {
     s.run(101).unwrap();
     let t1 = total(&s);
     assert!((t1.0 - t0.0).abs() < 1e-11, "mass {} → {}", t0.0, t1.0);
-    assert!((t1.1 - t0.1).abs() < 1e-12 && (t1.2 - t0.2).abs() < 1e-12, "momentum ({}, {}) → ({}, {})", t0.1, t0.2, t1.1, t1.2);
+    assert!(
+        (t1.1 - t0.1).abs() < 1e-12 && (t1.2 - t0.2).abs() < 1e-12,
+        "momentum ({}, {}) → ({}, {})",
+        t0.1,
+        t0.2,
+        t1.1,
+        t1.2
+    );
 }
 
 #[test]
 fn macroscopic_fields_match_node_moments_in_both_parities() {
     let lat = Lattice::channel(9, 7, true);
     let mut s = Solver::new(lat, Trt::with_tau(0.9).unwrap(), Guo).unwrap();
-    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South))).unwrap();
-    s.add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(0.02, 0.0)))).unwrap();
+    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+        .unwrap();
+    s.add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(0.02, 0.0))))
+        .unwrap();
     s.body_force_mut().fill(Vec2::new(1e-5, -2e-6));
     for steps in [3, 4] {
         s.run(steps).unwrap();
@@ -162,7 +180,11 @@ fn macroscopic_fields_match_node_moments_in_both_parities() {
                 let f = s.body_force()[k];
                 assert_eq!(s.density()[k], r, "ρ at ({i}, {j})");
                 let u = s.velocity()[k];
-                assert!((u.x - (jx + 0.5 * f.x) / r).abs() < 1e-16 && (u.y - (jy + 0.5 * f.y) / r).abs() < 1e-16, "u at ({i}, {j})");
+                assert!(
+                    (u.x - (jx + 0.5 * f.x) / r).abs() < 1e-16
+                        && (u.y - (jy + 0.5 * f.y) / r).abs() < 1e-16,
+                    "u at ({i}, {j})"
+                );
             }
         }
     }

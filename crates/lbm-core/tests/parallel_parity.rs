@@ -5,11 +5,17 @@ use lbm_core::{Guo, Lattice, Solver, Threads, Trt, Vec2};
 
 fn channel(threads: Threads) -> Solver<Trt, Guo> {
     let lat = Lattice::channel(64, 23, false);
-    let mut s = Solver::new(lat, Trt::with_tau(0.7).unwrap(), Guo).unwrap().with_threads(threads);
-    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South))).unwrap();
-    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North))).unwrap();
-    s.add_boundary(Box::new(ZouHeVelocity::parabolic(Edge::West, 0.02, &lat))).unwrap();
-    s.add_boundary(Box::new(ZouHePressure::new(Edge::East, 1.0))).unwrap();
+    let mut s = Solver::new(lat, Trt::with_tau(0.7).unwrap(), Guo)
+        .unwrap()
+        .with_threads(threads);
+    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+        .unwrap();
+    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))
+        .unwrap();
+    s.add_boundary(Box::new(ZouHeVelocity::parabolic(Edge::West, 0.02, &lat)))
+        .unwrap();
+    s.add_boundary(Box::new(ZouHePressure::new(Edge::East, 1.0)))
+        .unwrap();
     for (k, f) in s.body_force_mut().iter_mut().enumerate() {
         *f = Vec2::new(1e-6 * (k % 7) as f64, -1e-6 * (k % 5) as f64);
     }
@@ -22,7 +28,10 @@ fn serial_and_parallel_runs_are_bitwise_identical() {
     let mut b = channel(Threads::Rayon);
     a.run(301).unwrap();
     b.run(301).unwrap();
-    assert!(a.state() == b.state(), "populations differ between serial and rayon runs");
+    assert!(
+        a.state() == b.state(),
+        "populations differ between serial and rayon runs"
+    );
 }
 
 #[test]
@@ -31,9 +40,13 @@ fn restored_checkpoint_continues_bitwise() {
     a.run(123).unwrap();
     let json = serde_json::to_string(&a.state()).unwrap();
     let mut b = channel(Threads::default());
-    b.restore_state(serde_json::from_str(&json).unwrap()).unwrap();
+    b.restore_state(serde_json::from_str(&json).unwrap())
+        .unwrap();
     a.run(77).unwrap();
     b.run(77).unwrap();
     assert_eq!(a.time_step(), 200);
-    assert!(a.state() == b.state(), "restored run diverged from the original");
+    assert!(
+        a.state() == b.state(),
+        "restored run diverged from the original"
+    );
 }

@@ -15,10 +15,16 @@ fn zou_he_walls_reproduce_parabola_to_round_off_bgk_and_trt() {
         let u_max = 1e-3;
         let e = force_driven_poiseuille(Bgk::new(tau).unwrap(), 21, true, u_max);
         eprintln!("Zou–He walls, BGK τ={tau}: relative L∞ error {e:.2e}");
-        assert!(e <= 1e-9, "BGK τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, physics.md §9.1)");
+        assert!(
+            e <= 1e-9,
+            "BGK τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, physics.md §9.1)"
+        );
         let e = force_driven_poiseuille(Trt::with_tau(tau).unwrap(), 21, true, u_max);
         eprintln!("Zou–He walls, TRT τ={tau}: relative L∞ error {e:.2e}");
-        assert!(e <= 1e-9, "TRT τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, physics.md §9.1)");
+        assert!(
+            e <= 1e-9,
+            "TRT τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, physics.md §9.1)"
+        );
     }
 }
 
@@ -49,7 +55,10 @@ fn bounce_back_bgk_error_grows_with_tau_as_lambda_minus_three_sixteenths() {
         let lambda: f64 = (tau - 0.5) * (tau - 0.5);
         let predicted = 16.0 / 3.0 * (lambda - 3.0 / 16.0) / (h * h);
         eprintln!("bounce-back, BGK τ={tau}: relative L∞ error {e:.4e}, predicted {predicted:.4e}");
-        assert!(e > prev, "BGK bounce-back error must grow with τ: τ={tau} error {e:.3e} ≤ {prev:.3e}");
+        assert!(
+            e > prev,
+            "BGK bounce-back error must grow with τ: τ={tau} error {e:.3e} ≤ {prev:.3e}"
+        );
         assert!(
             (e / predicted - 1.0).abs() < 0.01,
             "BGK τ={tau}: relative error {e:.4e}, predicted slip (16/3)(Λ−3/16)/H² = {predicted:.4e} (within 1%)"
@@ -82,10 +91,14 @@ fn pressure_driven_channel_matches_poiseuille() {
     let (nx, ny, tau, u_max) = (101, 21, 0.8, 0.002);
     let lat = Lattice::channel(nx, ny, false);
     let mut s = Solver::new(lat, Bgk::new(tau).unwrap(), NoForce).unwrap();
-    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South))).unwrap();
-    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North))).unwrap();
-    s.add_boundary(Box::new(ZouHeVelocity::parabolic(Edge::West, u_max, &lat))).unwrap();
-    s.add_boundary(Box::new(ZouHePressure::new(Edge::East, 1.0))).unwrap();
+    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+        .unwrap();
+    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))
+        .unwrap();
+    s.add_boundary(Box::new(ZouHeVelocity::parabolic(Edge::West, u_max, &lat)))
+        .unwrap();
+    s.add_boundary(Box::new(ZouHePressure::new(Edge::East, 1.0)))
+        .unwrap();
     let h = (ny - 1) as f64;
     let nu = (tau - 0.5) / 3.0;
     let steps = (25.0 * h * h / (nu * 9.87)) as u64 + 20 * nx as u64;
@@ -103,7 +116,10 @@ fn pressure_driven_channel_matches_poiseuille() {
     }
     let l2 = (num / den).sqrt();
     eprintln!("pressure-driven channel: profile relative L2 error {l2:.3e}");
-    assert!(l2 < 1e-3, "profile relative L2 error {l2:.3e} ≥ 1e-3 (physics.md §9.1 tolerance A)");
+    assert!(
+        l2 < 1e-3,
+        "profile relative L2 error {l2:.3e} ≥ 1e-3 (physics.md §9.1 tolerance A)"
+    );
     // Pressure gradient in the middle half against −8μu_max/H² (μ = ρ₀ν).
     let p_mean = |i: usize| (1..ny - 1).map(|j| s.pressure(i, j)).sum::<f64>() / (ny - 2) as f64;
     let (x1, x2) = (nx / 4, 3 * nx / 4);
@@ -112,7 +128,10 @@ fn pressure_driven_channel_matches_poiseuille() {
     let want = -8.0 * rho_mid * nu * u_max / (h * h);
     let rel = (dpdx / want - 1.0).abs();
     eprintln!("pressure-driven channel: dp/dx relative error {rel:.3e}");
-    assert!(rel < 0.01, "dp/dx = {dpdx:.5e}, analytic {want:.5e}: relative error {rel:.3e} ≥ 1% (8μu_max/H²)");
+    assert!(
+        rel < 0.01,
+        "dp/dx = {dpdx:.5e}, analytic {want:.5e}: relative error {rel:.3e} ≥ 1% (8μu_max/H²)"
+    );
     let dp_total = p_mean(0) - p_mean(nx - 1);
     let want_total = 8.0 * nu * u_max * (nx - 1) as f64 / (h * h);
     let rel_total = (dp_total / want_total - 1.0).abs();
@@ -126,7 +145,10 @@ fn pressure_driven_channel_matches_poiseuille() {
     let want_w = 4.0 * rho_mid * nu * u_max / h;
     let rel_w = (tau_w / want_w - 1.0).abs();
     eprintln!("pressure-driven channel: wall shear stress relative error {rel_w:.3e}");
-    assert!(rel_w < 0.01, "wall shear {tau_w:.5e} vs 4μu_max/H = {want_w:.5e}: error {rel_w:.3e} ≥ 1%");
+    assert!(
+        rel_w < 0.01,
+        "wall shear {tau_w:.5e} vs 4μu_max/H = {want_w:.5e}: error {rel_w:.3e} ≥ 1%"
+    );
 }
 
 #[test]
@@ -135,11 +157,14 @@ fn force_driven_stress_profile_matches_mu_du_dy() {
     let (ny, tau, u_max) = (21, 0.9, 1e-3);
     let lat = Lattice::channel(2, ny, true);
     let mut s = Solver::new(lat, Trt::with_tau(tau).unwrap(), Guo).unwrap();
-    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South))).unwrap();
-    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North))).unwrap();
+    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+        .unwrap();
+    s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))
+        .unwrap();
     let h = (ny - 1) as f64;
     let nu = (tau - 0.5) / 3.0;
-    s.body_force_mut().fill(Vec2::new(8.0 * nu * u_max / (h * h), 0.0));
+    s.body_force_mut()
+        .fill(Vec2::new(8.0 * nu * u_max / (h * h), 0.0));
     s.run((30.0 * h * h / (nu * 9.87)) as u64).unwrap();
     let mut err: f64 = 0.0;
     for j in 0..ny {
@@ -147,8 +172,15 @@ fn force_driven_stress_profile_matches_mu_du_dy() {
         err = err.max((s.deviatoric_stress(0, j)[(0, 1)] - want).abs());
     }
     let scale = 4.0 * nu * u_max / h;
-    eprintln!("force-driven stress profile: max |σ'_xy − μ du/dy| / τ_w = {:.2e}", err / scale);
-    assert!(err / scale < 1e-6, "σ'_xy max error {:.3e} of the wall value (analytic μ du/dy)", err / scale);
+    eprintln!(
+        "force-driven stress profile: max |σ'_xy − μ du/dy| / τ_w = {:.2e}",
+        err / scale
+    );
+    assert!(
+        err / scale < 1e-6,
+        "σ'_xy max error {:.3e} of the wall value (analytic μ du/dy)",
+        err / scale
+    );
 }
 
 #[test]
@@ -157,8 +189,13 @@ fn couette_profile_is_linear_to_round_off() {
     for tau in [0.6, 1.0, 3.0] {
         let lat = Lattice::channel(3, ny, true);
         let mut s = Solver::new(lat, Bgk::new(tau).unwrap(), NoForce).unwrap();
-        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South))).unwrap();
-        s.add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(u_wall, 0.0)))).unwrap();
+        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+            .unwrap();
+        s.add_boundary(Box::new(ZouHeWall::new(
+            Edge::North,
+            Vec2::new(u_wall, 0.0),
+        )))
+        .unwrap();
         let h = (ny - 1) as f64;
         let nu = (tau - 0.5) / 3.0;
         s.run((30.0 * h * h / (nu * 9.87)) as u64).unwrap();
@@ -169,6 +206,10 @@ fn couette_profile_is_linear_to_round_off() {
             err = err.max((u.x - u_wall * j as f64 / h).abs()).max(u.y.abs());
         }
         eprintln!("Couette τ={tau}: relative L∞ error {:.2e}", err / u_wall);
-        assert!(err / u_wall < 1e-10, "Couette τ={tau}: relative L∞ error {:.3e} ≥ 1e-10 (linear profile)", err / u_wall);
+        assert!(
+            err / u_wall < 1e-10,
+            "Couette τ={tau}: relative L∞ error {:.3e} ≥ 1e-10 (linear profile)",
+            err / u_wall
+        );
     }
 }

@@ -48,7 +48,8 @@ fn taylor_green(n: usize, tau: f64, u0: f64, steps: u64) -> Run {
             s.set_populations(i, j, &f);
         }
     }
-    let energy = |s: &Solver<Bgk, NoForce>| s.velocity().iter().map(|u| u.norm_squared()).sum::<f64>();
+    let energy =
+        |s: &Solver<Bgk, NoForce>| s.velocity().iter().map(|u| u.norm_squared()).sum::<f64>();
     s.compute_macroscopic();
     let e0 = energy(&s);
     s.run(steps).unwrap();
@@ -65,7 +66,10 @@ fn taylor_green(n: usize, tau: f64, u0: f64, steps: u64) -> Run {
             den += ux * ux + uy * uy;
         }
     }
-    Run { nu_measured, l2_error: (num / den).sqrt() }
+    Run {
+        nu_measured,
+        l2_error: (num / den).sqrt(),
+    }
 }
 
 #[test]
@@ -77,8 +81,15 @@ fn viscosity_from_decay_matches_tau() {
     let steps = (0.5 / (2.0 * nu * k * k)) as u64; // half an amplitude decay time
     let r = taylor_green(n, tau, 0.01, steps);
     let rel = (r.nu_measured / nu - 1.0).abs();
-    eprintln!("Taylor–Green N=64: ν measured {:.7}, (τ−½)/3 = {nu:.7}", r.nu_measured);
-    assert!(rel < 0.005, "ν measured {:.6} vs (τ−½)/3 = {nu:.6}: relative error {rel:.2e} ≥ 0.5% (physics.md §9.2)", r.nu_measured);
+    eprintln!(
+        "Taylor–Green N=64: ν measured {:.7}, (τ−½)/3 = {nu:.7}",
+        r.nu_measured
+    );
+    assert!(
+        rel < 0.005,
+        "ν measured {:.6} vs (τ−½)/3 = {nu:.6}: relative error {rel:.2e} ≥ 0.5% (physics.md §9.2)",
+        r.nu_measured
+    );
 }
 
 #[test]

@@ -31,7 +31,12 @@ impl BounceBack {
                 k += 1;
             }
         }
-        Self { edge, velocity, span: None, incoming }
+        Self {
+            edge,
+            velocity,
+            span: None,
+            incoming,
+        }
     }
 
     /// A resting wall.

@@ -69,7 +69,11 @@ impl Edge {
 
     /// Number of nodes along the edge.
     pub fn len(self, lattice: &Lattice) -> usize {
-        if self.is_x_normal() { lattice.ny } else { lattice.nx }
+        if self.is_x_normal() {
+            lattice.ny
+        } else {
+            lattice.nx
+        }
     }
 
     /// Lattice node `(i, j)` of the `k`-th node along the edge (k counts along the tangent).
@@ -84,7 +88,11 @@ impl Edge {
 
     /// Whether the axis this edge closes is periodic in `lattice`.
     pub fn on_periodic_axis(self, lattice: &Lattice) -> bool {
-        if self.is_x_normal() { lattice.periodic_x } else { lattice.periodic_y }
+        if self.is_x_normal() {
+            lattice.periodic_x
+        } else {
+            lattice.periodic_y
+        }
     }
 }
 

@@ -90,15 +90,36 @@ impl Frame {
         };
         let half_dt = 0.5 * (f[self.q_t] - f[self.q_mt]);
         pdfs.set(self.q_n, i, j, f[OPPOSITE[self.q_n]] + (2.0 / 3.0) * jn);
-        pdfs.set(self.q_nt, i, j, f[OPPOSITE[self.q_nt]] - half_dt + jn / 6.0 + 0.5 * jt);
-        pdfs.set(self.q_nmt, i, j, f[OPPOSITE[self.q_nmt]] + half_dt + jn / 6.0 - 0.5 * jt);
+        pdfs.set(
+            self.q_nt,
+            i,
+            j,
+            f[OPPOSITE[self.q_nt]] - half_dt + jn / 6.0 + 0.5 * jt,
+        );
+        pdfs.set(
+            self.q_nmt,
+            i,
+            j,
+            f[OPPOSITE[self.q_nmt]] + half_dt + jn / 6.0 - 0.5 * jt,
+        );
     }
 }
 
 /// Corner rule at node (i, j) with inward normals `n1` (x-edge) and `n2` (y-edge).
-fn corner(pdfs: &mut PdfField, lattice: &Lattice, i: usize, j: usize, n2: [i32; 2], u: Vec2, force: &[Vec2]) {
+fn corner(
+    pdfs: &mut PdfField,
+    lattice: &Lattice,
+    i: usize,
+    j: usize,
+    n2: [i32; 2],
+    u: Vec2,
+    force: &[Vec2],
+) {
     let n1 = if i == 0 { [1, 0] } else { [-1, 0] };
-    let (ci, cj) = ((i as i32 + n1[0] + n2[0]) as usize, (j as i32 + n1[1] + n2[1]) as usize);
+    let (ci, cj) = (
+        (i as i32 + n1[0] + n2[0]) as usize,
+        (j as i32 + n1[1] + n2[1]) as usize,
+    );
     let rho_c: f64 = pdfs.node(ci, cj).iter().sum();
     let fv = force[lattice.index(i, j)];
     let jx = rho_c * u.x - 0.5 * fv.x;
@@ -131,7 +152,12 @@ impl ZouHeVelocity {
     /// Prescribe `profile[k]` at the k-th node along `edge` (k counts along +y on west/east
     /// edges and +x on south/north); one entry per edge node.
     pub fn new(edge: Edge, profile: Vec<Vec2>) -> Self {
-        Self { edge, profile, span: None, frame: Frame::new(edge) }
+        Self {
+            edge,
+            profile,
+            span: None,
+            frame: Frame::new(edge),
+        }
     }
 
     /// The same velocity at every node of the edge.
@@ -185,7 +211,8 @@ impl Boundary for ZouHeVelocity {
         for k in span.start..span.end {
             let (i, j) = self.edge.node(lattice, k);
             let fv = force[lattice.index(i, j)];
-            self.frame.apply(pdfs, i, j, Imposed::Velocity(self.profile[k]), fv);
+            self.frame
+                .apply(pdfs, i, j, Imposed::Velocity(self.profile[k]), fv);
         }
     }
 }
@@ -202,7 +229,12 @@ pub struct ZouHePressure {
 impl ZouHePressure {
     /// Impose density `rho` (pressure ρ/3) on `edge`.
     pub fn new(edge: Edge, rho: f64) -> Self {
-        Self { edge, rho, span: None, frame: Frame::new(edge) }
+        Self {
+            edge,
+            rho,
+            span: None,
+            frame: Frame::new(edge),
+        }
     }
 }
 
@@ -249,7 +281,12 @@ pub struct ZouHeWall {
 impl ZouHeWall {
     /// A wall on the nodes of `edge` moving with `velocity` (zero for no-slip).
     pub fn new(edge: Edge, velocity: Vec2) -> Self {
-        Self { edge, velocity, span: None, frame: Frame::new(edge) }
+        Self {
+            edge,
+            velocity,
+            span: None,
+            frame: Frame::new(edge),
+        }
     }
 
     /// A no-slip wall.
@@ -292,7 +329,8 @@ impl Boundary for ZouHeWall {
         for k in start..end {
             let (i, j) = self.edge.node(lattice, k);
             let fv = force[lattice.index(i, j)];
-            self.frame.apply(pdfs, i, j, Imposed::Velocity(self.velocity), fv);
+            self.frame
+                .apply(pdfs, i, j, Imposed::Velocity(self.velocity), fv);
         }
     }
 }

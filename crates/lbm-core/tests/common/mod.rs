@@ -6,24 +6,39 @@ use lbm_core::{Collision, Guo, Lattice, Solver, Vec2};
 
 /// Force-driven plane Poiseuille in a channel periodic in x, run to steady state; returns the
 /// relative L∞ error of u_x against the analytic parabola (walls at `y0`, `y1`).
-pub fn force_driven_poiseuille<C: Collision>(collision: C, ny: usize, on_node: bool, u_max: f64) -> f64 {
+pub fn force_driven_poiseuille<C: Collision>(
+    collision: C,
+    ny: usize,
+    on_node: bool,
+    u_max: f64,
+) -> f64 {
     let lat = Lattice::channel(2, ny, true);
     let mut s = Solver::new(lat, collision, Guo).unwrap();
     if on_node {
-        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South))).unwrap();
-        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North))).unwrap();
+        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+            .unwrap();
+        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))
+            .unwrap();
     } else {
-        s.add_boundary(Box::new(BounceBack::no_slip(Edge::South))).unwrap();
-        s.add_boundary(Box::new(BounceBack::no_slip(Edge::North))).unwrap();
+        s.add_boundary(Box::new(BounceBack::no_slip(Edge::South)))
+            .unwrap();
+        s.add_boundary(Box::new(BounceBack::no_slip(Edge::North)))
+            .unwrap();
     }
-    let (y0, y1) = if on_node { (0.0, (ny - 1) as f64) } else { (-0.5, ny as f64 - 0.5) };
+    let (y0, y1) = if on_node {
+        (0.0, (ny - 1) as f64)
+    } else {
+        (-0.5, ny as f64 - 0.5)
+    };
     let h = y1 - y0;
     let nu = collision.viscosity();
     let fx = 8.0 * nu * u_max / (h * h);
     s.body_force_mut().fill(Vec2::new(fx, 0.0));
     // Slowest mode decays as exp(−ν π² t / H²); run until it is below 1e-13.
     // Non-hydrodynamic modes relax at ω⁺ = 1/τ: also wait 400τ steps for them (mixed modes decay slower than ω⁺).
-    let steps = (30.0 * h * h / (nu * std::f64::consts::PI.powi(2))).ceil() as u64 + (400.0 * collision.tau()) as u64 + 200;
+    let steps = (30.0 * h * h / (nu * std::f64::consts::PI.powi(2))).ceil() as u64
+        + (400.0 * collision.tau()) as u64
+        + 200;
     s.run(steps).unwrap();
     s.compute_macroscopic();
     let mut err: f64 = 0.0;
