@@ -12,7 +12,7 @@
 //! ```
 //! use capillary_cases::config::SceneConfig;
 //! let cfg = SceneConfig::from_toml_str(capillary_cases::DEFAULT_SCENE_TOML, "<embedded>").unwrap();
-//! assert_eq!(cfg.name, "cell_over_soft_particle");
+//! assert_eq!(cfg.name, "cell_over_adhering_particle");
 //! cfg.validate().unwrap();
 //! ```
 
@@ -208,7 +208,8 @@ pub struct CellConfig {
     pub area_penalty: f64,
     /// Body over fluid density \[–\]; seed 1 (neutrally buoyant).
     pub density_ratio: f64,
-    /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 1 \[assumption\].
+    /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 0.5 \[assumption: at 1Δx the cell
+    /// buckles at the marker scale (two elements cross) while squeezing past the particle, t·u_max/H ≈ 2.9\].
     pub marker_spacing: f64,
     /// Relaxation time in `t u_max/H` for the bullet/parachute pre-run \[–\]; default 2 \[assumption\].
     pub relax_time: f64,
@@ -224,7 +225,7 @@ impl Default for CellConfig {
             bending_ratio: 0.0,
             area_penalty: 1.0,
             density_ratio: 1.0,
-            marker_spacing: 1.0,
+            marker_spacing: 0.5,
             relax_time: 2.0,
         }
     }
@@ -277,7 +278,8 @@ pub struct ParticleConfig {
     pub bending_ratio: f64,
     /// Area-penalty coefficient `k_a` of a soft particle \[–\]; default 1.
     pub area_penalty: f64,
-    /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 1 \[assumption\].
+    /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 0.5 \[assumption: at 1Δx the soft
+    /// particle's corners fold within t·u_max/H ≈ 0.3\].
     pub marker_spacing: f64,
 }
 
@@ -294,7 +296,7 @@ impl Default for ParticleConfig {
             ca: 1.0e-3,
             bending_ratio: 0.01,
             area_penalty: 1.0,
-            marker_spacing: 1.0,
+            marker_spacing: 0.5,
         }
     }
 }
@@ -392,6 +394,9 @@ pub struct IbmConfig {
     pub weight: WeightKind,
     /// Normal-probe distance for loads over `Δx` \[–\]; seed 1.2.
     pub probe_distance: f64,
+    /// Membrane coupling: `explicit_force` (default; spread forces, advect vertices) or `seed_direct_forcing`
+    /// (the seed's scheme; diverges in this implementation, see `coupling::membrane`).
+    pub membrane_coupling: crate::coupling::membrane::MembraneCoupling,
 }
 
 impl Default for IbmConfig {
@@ -399,6 +404,7 @@ impl Default for IbmConfig {
         Self {
             weight: WeightKind::Exponential,
             probe_distance: 1.2,
+            membrane_coupling: crate::coupling::membrane::MembraneCoupling::ExplicitForce,
         }
     }
 }
@@ -411,6 +417,10 @@ pub struct ContactConfig {
     pub repulsion_range: f64,
     /// Prefactor of `√(Δx/d⁵)` in lattice units \[–\]; seed 10⁻⁴/(8√2).
     pub repulsion_strength: f64,
+    /// Particle–wall repulsion acts below this vertex–wall gap \[m\]; default 6.25·10⁻⁹ (half the bond rest
+    /// length, so it never acts on a particle at rest) \[assumption: keeps a soft particle's base vertices out of
+    /// the wall; the seed states only bonds between particle and wall\]. 0 disables it.
+    pub phys_particle_wall_range: f64,
 }
 
 impl Default for ContactConfig {
@@ -418,6 +428,7 @@ impl Default for ContactConfig {
         Self {
             repulsion_range: 1.5,
             repulsion_strength: 1e-4 / (8.0 * std::f64::consts::SQRT_2),
+            phys_particle_wall_range: 6.25e-9,
         }
     }
 }

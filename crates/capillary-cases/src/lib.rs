@@ -46,6 +46,7 @@ pub mod coupling;
 pub mod error;
 pub mod observables;
 pub mod output;
+pub mod run;
 pub mod scene;
 pub mod scenes;
 pub mod sweep;
@@ -53,5 +54,6 @@ pub mod table;
 
 pub use error::CasesError;
 
-/// The default scene of `capillary run` (a circular cell over a soft adhering particle, h/b = 0.25), embedded.
-pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/cell_over_soft_particle.toml");
+/// The default scene of `capillary run`, embedded: a circular cell over a rigid adhering particle, h/b = 0.25
+/// (the soft particle folds in this implementation; see the README).
+pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/cell_over_adhering_particle.toml");

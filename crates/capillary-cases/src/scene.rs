@@ -6,7 +6,7 @@ use crate::config::{CellShape, ParticleMechanics, ParticleShape, SceneConfig};
 use crate::coupling::adhesion::AdhesionLink;
 use crate::coupling::contact::Contact;
 use crate::coupling::grid::grid_shape;
-use crate::coupling::membrane::{MembraneBody, MembraneMarkers};
+use crate::coupling::membrane::{MembraneBody, MembraneCoupling, MembraneMarkers};
 use crate::coupling::rigid::{RigidMarkers, RigidScratch};
 use crate::error::CasesError;
 use crate::observables::{Sample, centroid};
@@ -98,6 +98,7 @@ pub struct Scene {
     probe_distance: f64,
     stage_log: Option<Vec<&'static str>>,
     force_clears: u64,
+    profile: Option<([f64; 7], usize, std::time::Instant)>,
 }
 
 impl std::fmt::Debug for Scene {
@@ -237,7 +238,7 @@ impl Scene {
                     m.set_positions(&x)
                         .map_err(|e| phys("pre-relaxed cell", e))?;
                 }
-                Some(MembraneBody::new(m)?)
+                Some(MembraneBody::new(m, config.ibm.membrane_coupling)?)
             }
         };
 
@@ -287,7 +288,10 @@ impl Scene {
                             )
                             .map_err(|e| phys("particle membrane", e))?;
                         }
-                        Particle::Soft(Box::new(MembraneBody::new(m)?))
+                        Particle::Soft(Box::new(MembraneBody::new(
+                            m,
+                            config.ibm.membrane_coupling,
+                        )?))
                     }
                     ParticleMechanics::Rigid | ParticleMechanics::Fixed => {
                         let shape = match p.shape {
@@ -343,7 +347,11 @@ impl Scene {
             None
         };
         let contact = if has_bodies {
-            Some(Contact::new(&config.contact, h)?)
+            Some(Contact::new(
+                &config.contact,
+                h,
+                units.length_to_lattice(config.contact.phys_particle_wall_range),
+            )?)
         } else {
             None
         };
@@ -362,6 +370,7 @@ impl Scene {
             step: 0,
             stage_log: None,
             force_clears: 0,
+            profile: None,
         })
     }
 
@@ -393,9 +402,32 @@ impl Scene {
         self.force_clears
     }
 
+    /// Turns per-stage wall-clock timing on (`--profile`).
+    pub fn enable_profile(&mut self) {
+        self.profile = Some(([0.0; 7], usize::MAX, std::time::Instant::now()));
+    }
+
+    /// Accumulated wall-clock seconds per stage of [`Scene::step`] (None unless profiling is on).
+    pub fn profile(&self) -> Option<[(&'static str, f64); 7]> {
+        self.profile
+            .as_ref()
+            .map(|(t, _, _)| std::array::from_fn(|k| (STAGES[k], t[k])))
+    }
+
     fn mark(&mut self, stage: &'static str) {
         if let Some(log) = &mut self.stage_log {
             log.push(stage);
+        }
+        if let Some((t, last, since)) = &mut self.profile {
+            let now = std::time::Instant::now();
+            if *last < 7 {
+                t[*last] += (now - *since).as_secs_f64();
+            }
+            *last = STAGES
+                .iter()
+                .position(|s| *s == stage)
+                .unwrap_or(usize::MAX);
+            *since = now;
         }
     }
 
@@ -432,11 +464,14 @@ impl Scene {
                 u: self.fluid.velocity(),
             };
             let (k, d, mu) = (&self.kernel, self.probe_distance, self.mu);
-            if let Some(c) = &mut self.cell {
+            let seed = |m: &MembraneBody| m.coupling == MembraneCoupling::SeedDirectForcing;
+            if let Some(c) = &mut self.cell
+                && seed(c)
+            {
                 c.accumulate_probe_loads(k, &grid, d, mu, P_REF)?;
             }
             match &mut self.particle {
-                Some(Particle::Soft(m)) => {
+                Some(Particle::Soft(m)) if seed(m) => {
                     m.accumulate_probe_loads(k, &grid, d, mu, P_REF)?;
                 }
                 Some(Particle::Rigid(b, s)) if b.kind() != BodyKind::Fixed => {
@@ -446,6 +481,22 @@ impl Scene {
             }
         }
         if let Some(contact) = &mut self.contact {
+            match &mut self.particle {
+                Some(Particle::Soft(m)) => {
+                    let (x, f) = m.membrane.contact_view();
+                    contact.particle_wall(x, f)?;
+                }
+                Some(Particle::Rigid(b, _)) if b.kind() != BodyKind::Fixed => {
+                    let mut buf = std::mem::take(&mut contact.rigid_forces);
+                    buf.clear();
+                    buf.resize(b.vertex_positions().len(), Vec2::zeros());
+                    contact.particle_wall(b.vertex_positions(), &mut buf)?;
+                    b.accumulate_vertex_forces(&buf)
+                        .map_err(|e| phys("contact", e))?;
+                    contact.rigid_forces = buf;
+                }
+                _ => {}
+            }
             if let Some(c) = &mut self.cell {
                 let (x, f) = c.membrane.contact_view();
                 contact.walls(x, f)?;
@@ -486,6 +537,17 @@ impl Scene {
                 }
             }
         }
+        // explicit coupling: total Lagrangian force → marker force densities (before the vertices move)
+        if let Some(c) = &mut self.cell
+            && c.coupling == MembraneCoupling::ExplicitForce
+        {
+            c.collect_forces()?;
+        }
+        if let Some(Particle::Soft(m)) = &mut self.particle
+            && m.coupling == MembraneCoupling::ExplicitForce
+        {
+            m.collect_forces()?;
+        }
         // 2. advance
         self.mark(STAGES[1]);
         {
@@ -495,12 +557,20 @@ impl Scene {
                 u: self.fluid.velocity(),
             };
             if let Some(c) = &mut self.cell {
-                report.cell_substeps = c.advance(&self.kernel, &grid)?.substeps;
+                match c.coupling {
+                    MembraneCoupling::ExplicitForce => c.advect(&self.kernel, &grid)?,
+                    MembraneCoupling::SeedDirectForcing => {
+                        report.cell_substeps = c.advance(&self.kernel, &grid)?.substeps;
+                    }
+                }
             }
             match &mut self.particle {
-                Some(Particle::Soft(m)) => {
-                    m.advance(&self.kernel, &grid)?;
-                }
+                Some(Particle::Soft(m)) => match m.coupling {
+                    MembraneCoupling::ExplicitForce => m.advect(&self.kernel, &grid)?,
+                    MembraneCoupling::SeedDirectForcing => {
+                        m.advance(&self.kernel, &grid)?;
+                    }
+                },
                 Some(Particle::Rigid(b, _)) => {
                     b.integrate(1.0).map_err(|e| phys("rigid step", e))?;
                 }
@@ -554,6 +624,12 @@ impl Scene {
         // 7. probes
         self.mark(STAGES[6]);
         self.check_finite()?;
+        if let Some((t, last, since)) = &mut self.profile {
+            if *last < 7 {
+                t[*last] += since.elapsed().as_secs_f64();
+            }
+            *last = usize::MAX;
+        }
         report.step = self.step;
         Ok(report)
     }

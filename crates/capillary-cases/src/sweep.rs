@@ -7,7 +7,7 @@
 //! ```toml
 //! name = "thickness"
 //! [[group]]
-//! base = "cell_over_soft_particle"        # a registered scene, or a TOML path relative to the sweep file
+//! base = "cell_over_adhering_particle"        # a registered scene, or a TOML path relative to the sweep file
 //! [[group.axis]]
 //! field = "particle.aspect_ratio"
 //! values = [0.25, 0.5]
@@ -213,7 +213,7 @@ mod tests {
             r#"
 name = "t"
 [[group]]
-base = "cell_over_soft_particle"
+base = "cell_over_adhering_particle"
 [[group.axis]]
 field = "lattice.n_h"
 values = [36, 40]
@@ -224,12 +224,12 @@ values = [36, 40]
         let cases = s.expand(None).unwrap();
         assert_eq!(cases.len(), 2);
         assert_eq!(cases[1].lattice.n_h, 40);
-        assert_eq!(cases[1].name, "cell_over_soft_particle__n_h-40");
+        assert_eq!(cases[1].name, "cell_over_adhering_particle__n_h-40");
         let bad = SweepConfig::from_toml_str(
             r#"
 name = "t"
 [[group]]
-base = "cell_over_soft_particle"
+base = "cell_over_adhering_particle"
 [[group.axis]]
 field = "particle.aspect_ratio"
 values = [5.0]
@@ -246,7 +246,7 @@ values = [5.0]
             r#"
 name = "t"
 [[group]]
-base = "cell_over_soft_particle"
+base = "cell_over_adhering_particle"
 [[group.axis]]
 field = "particle.thickness"
 values = [1.0]

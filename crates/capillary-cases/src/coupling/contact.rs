@@ -1,9 +1,10 @@
 //! Contact forces between bodies and against the walls: the seed's vertex repulsion
 //! `F = C √(Δx/d⁵)` (physics.md §6.1) from the membrane crate, with the configured cut-off \[assumption\].
 //!
-//! Applied between the cell and the particle (both ways) and between the cell and both channel walls. The
-//! particle–wall pair is left to the bonds (the particle rests 12.5 nm = y_cr,eq above the wall, where the
-//! repulsion would dominate every other force) \[assumption\].
+//! Applied between the cell and the particle (both ways) and between the cell and both channel walls with the
+//! configured range; between the particle and the lower wall only below `contact.phys_particle_wall_range`
+//! (default λ/2, so a particle at rest 12.5 nm = y_cr,eq above the wall feels none: the bonds hold it)
+//! \[assumption\].
 
 use crate::config::ContactConfig;
 use crate::error::CasesError;
@@ -24,6 +25,7 @@ fn phys(e: impl std::fmt::Display) -> CasesError {
 #[derive(Debug)]
 pub struct Contact {
     params: RepulsionParams,
+    particle_wall: Option<RepulsionParams>,
     scratch: RepulsionScratch,
     walls: [Wall; 2],
     /// Buffer for the forces on a rigid body's vertices.
@@ -35,7 +37,7 @@ impl Contact {
     ///
     /// # Errors
     /// [`CasesError::Physics`] for invalid parameters.
-    pub fn new(cfg: &ContactConfig, h: f64) -> Result<Self, CasesError> {
+    pub fn new(cfg: &ContactConfig, h: f64, particle_wall_range: f64) -> Result<Self, CasesError> {
         let params = RepulsionParams {
             strength: cfg.repulsion_strength.max(f64::MIN_POSITIVE),
             dx: 1.0,
@@ -43,12 +45,17 @@ impl Contact {
             truncation: Truncation::Hard,
         };
         params.validate().map_err(phys)?;
+        let particle_wall = (particle_wall_range > 0.0).then_some(RepulsionParams {
+            cutoff: particle_wall_range,
+            ..params
+        });
         let walls = [
             Wall::new(Pt2::new(0.0, 0.0), Vec2::new(0.0, 1.0)).map_err(phys)?,
             Wall::new(Pt2::new(0.0, h), Vec2::new(0.0, -1.0)).map_err(phys)?,
         ];
         Ok(Self {
             params,
+            particle_wall,
             scratch: RepulsionScratch::new(),
             walls,
             rigid_forces: Vec::new(),
@@ -67,6 +74,17 @@ impl Contact {
         fb: &mut [Vec2],
     ) -> Result<(), CasesError> {
         accumulate_repulsion(a, fa, b, fb, &self.params, &mut self.scratch).map_err(phys)?;
+        Ok(())
+    }
+
+    /// Adds the particle–lower-wall repulsion (short range, see the module doc).
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`].
+    pub fn particle_wall(&mut self, x: &[Pt2], f: &mut [Vec2]) -> Result<(), CasesError> {
+        if let Some(p) = &self.particle_wall {
+            accumulate_wall_repulsion(x, f, &self.walls[0], p).map_err(phys)?;
+        }
         Ok(())
     }
 

@@ -1,14 +1,33 @@
 //! Deformable bodies: [`MembraneBody`] (a [`membrane::Membrane`] with the scratch buffers of the coupling) and
 //! the one-step adapter [`MembraneMarkers`] implementing [`ibm_mls::LagrangianBody`].
 //!
-//! The seed couples membranes by direct forcing (physics.md §5.4, §6.2): markers at element centroids prescribe
-//! `U^d = ½(ẋ_i + ẋ_{i+1})` (the membrane's element velocities); the membrane feels the fluid through the
-//! normal-probe loads (added to its external forces) and moves with the fluid velocity interpolated at its vertices.
+//! Two couplings ([`MembraneCoupling`]):
+//!
+//! - **Explicit force** (default): the classic immersed-boundary coupling (Peskin 2002, Acta Numerica 11:479): the
+//!   membrane's elastic, contact and bond forces are spread to the fluid as marker force densities
+//!   (`MarkerForcing::Force`), and the vertices are advected with the interpolated fluid velocity,
+//!   `x ← x + u(x) Δt` (massless membrane). Stable at the stiffnesses of the study.
+//! - **Seed direct forcing**: the seed's scheme (physics.md §5.4, §6.2): markers prescribe
+//!   `U^d = ½(ẋ_i + ẋ_{i+1})`, the membrane feels the fluid through normal-probe loads and moves by
+//!   `x + uΔt + ½F/m Δt²` ([`membrane::Membrane::step`]). In this implementation it diverges within ~100 steps
+//!   (a growing oscillation of the vertex velocities, seen for the cell alone and the particle alone), so it
+//!   is kept selectable for investigation only.
 
 use super::grid::{probe_loads_clamped, sample_clamped};
 use crate::error::CasesError;
 use ibm_mls::{Element, GridView, Kernel, LagrangianBody, MarkerForcing, Pt2, Vec2};
 use membrane::Membrane;
+
+/// How membranes are coupled to the fluid (see the module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MembraneCoupling {
+    /// Spread elastic + contact + bond forces; advect vertices with the fluid (default).
+    #[default]
+    ExplicitForce,
+    /// The seed's direct forcing with probe loads and the ½F/m vertex update (diverges here; see module doc).
+    SeedDirectForcing,
+}
 
 fn phys(stage: &'static str, e: impl std::fmt::Display) -> CasesError {
     CasesError::Physics {
@@ -24,6 +43,12 @@ pub struct MembraneBody {
     pub membrane: Membrane,
     /// Rest perimeter `P₀` \[lu\] for `δp`.
     pub rest_perimeter: f64,
+    /// Coupling scheme.
+    pub coupling: MembraneCoupling,
+    #[serde(skip)]
+    marker_forces: Vec<Vec2>,
+    #[serde(skip)]
+    scratch_x: Vec<Pt2>,
     #[serde(skip)]
     elements: Vec<Element>,
     #[serde(skip)]
@@ -47,11 +72,14 @@ impl MembraneBody {
     ///
     /// # Errors
     /// [`CasesError::Physics`] for a degenerate chain.
-    pub fn new(membrane: Membrane) -> Result<Self, CasesError> {
+    pub fn new(membrane: Membrane, coupling: MembraneCoupling) -> Result<Self, CasesError> {
         let rest_perimeter = membrane.mesh().rest_perimeter();
         let mut b = Self {
             membrane,
             rest_perimeter,
+            coupling,
+            marker_forces: Vec::new(),
+            scratch_x: Vec::new(),
             elements: Vec::new(),
             markers: Vec::new(),
             ds: Vec::new(),
@@ -93,7 +121,58 @@ impl MembraneBody {
         self.u_vertices.resize(n, Vec2::zeros());
         self.element_loads.resize(n, Vec2::zeros());
         self.vertex_loads.resize(n, Vec2::zeros());
+        self.marker_forces.resize(n, Vec2::zeros());
+        self.scratch_x.resize(n, Pt2::origin());
         Ok(())
+    }
+
+    /// Explicit coupling, stage "forces": total vertex force `F_v = F_internal + F_external` (the external buffer
+    /// holds contact and bond forces added before this call; it is cleared here), converted to marker force
+    /// densities on the fluid, `F_l = ½(F_l + F_{l+1}) / ds_l` (so that `Σ_l F_l ds_l = Σ_v F_v`, physics.md §5.5).
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`] if the internal forces are not finite.
+    pub fn collect_forces(&mut self) -> Result<(), CasesError> {
+        let n = self.membrane.len();
+        let f_int = self
+            .membrane
+            .compute_internal_forces()
+            .map_err(|e| phys("membrane forces", e))?;
+        self.vertex_loads.copy_from_slice(f_int);
+        for (v, e) in self
+            .vertex_loads
+            .iter_mut()
+            .zip(self.membrane.external_forces_mut().iter_mut())
+        {
+            *v += *e;
+            *e = Vec2::zeros();
+        }
+        for l in 0..n {
+            let f = (self.vertex_loads[l] + self.vertex_loads[(l + 1) % n]) * 0.5;
+            self.marker_forces[l] = f / self.ds[l];
+        }
+        Ok(())
+    }
+
+    /// Explicit coupling, stage "advance": `x ← x + u(x) Δt` with `u` interpolated at the vertices, then the
+    /// markers are refreshed.
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`] from sampling or if the new chain is degenerate (self-intersecting, inverted).
+    pub fn advect<K: Kernel>(&mut self, kernel: &K, grid: &GridView<'_>) -> Result<(), CasesError> {
+        for (v, (x, o)) in self
+            .membrane
+            .positions()
+            .iter()
+            .zip(self.scratch_x.iter_mut())
+            .enumerate()
+        {
+            *o = *x + sample_clamped(kernel, grid, v, *x)?.u;
+        }
+        self.membrane
+            .set_positions(&self.scratch_x)
+            .map_err(|e| phys("membrane advection", e))?;
+        self.refresh_markers()
     }
 
     /// Vertex positions \[lu\].
@@ -189,7 +268,10 @@ impl LagrangianBody for MembraneMarkers<'_> {
         &self.0.ds
     }
     fn forcing(&self) -> MarkerForcing<'_> {
-        MarkerForcing::Velocity(&self.0.desired)
+        match self.0.coupling {
+            MembraneCoupling::ExplicitForce => MarkerForcing::Force(&self.0.marker_forces),
+            MembraneCoupling::SeedDirectForcing => MarkerForcing::Velocity(&self.0.desired),
+        }
     }
     fn receive_velocities(&mut self, u: &[Vec2]) {
         self.0.received.copy_from_slice(u);
@@ -211,7 +293,7 @@ mod tests {
             .unwrap()
             .with_model(AreaPenalty::default())
             .unwrap();
-        let mut b = MembraneBody::new(m).unwrap();
+        let mut b = MembraneBody::new(m, MembraneCoupling::SeedDirectForcing).unwrap();
         let n = b.vertices().len();
         let a = MembraneMarkers(&mut b);
         assert_eq!(a.marker_positions().len(), n);

@@ -1,0 +1,115 @@
+//! The coupled step order documented on `Scene::step` (style.md §4) is the one executed, for every scene kind,
+//! and the Eulerian force field is cleared exactly once per step.
+
+use capillary_cases::scene::{BuildOptions, STAGES, Scene};
+use capillary_cases::scenes::SCENES;
+
+#[test]
+fn stages_run_in_the_documented_order_and_force_is_cleared_once_per_step() {
+    for e in SCENES {
+        let mut cfg = e.config().unwrap();
+        cfg.lattice.n_h = 24;
+        let mut s = Scene::build(&cfg, &BuildOptions::default()).unwrap();
+        s.record_stages(true);
+        let clears0 = s.force_clears();
+        for _ in 0..3 {
+            s.step().unwrap();
+        }
+        let expected: Vec<&str> = STAGES
+            .iter()
+            .copied()
+            .cycle()
+            .take(3 * STAGES.len())
+            .collect();
+        assert_eq!(
+            s.stage_log(),
+            expected.as_slice(),
+            "{}: stage order",
+            e.name
+        );
+        assert_eq!(
+            s.force_clears() - clears0,
+            3,
+            "{}: force field cleared once per step",
+            e.name
+        );
+        assert_eq!(
+            STAGES,
+            [
+                "forces",
+                "advance",
+                "clear_force",
+                "ibm",
+                "fluid",
+                "kinetics",
+                "probes"
+            ],
+            "the documented order (Scene::step doc)"
+        );
+    }
+}
+
+#[test]
+fn a_scene_builds_only_the_parts_it_needs() {
+    let get = |name: &str| {
+        let mut c = capillary_cases::scenes::find(name)
+            .unwrap()
+            .config()
+            .unwrap();
+        c.lattice.n_h = 24;
+        Scene::build(&c, &BuildOptions::default()).unwrap()
+    };
+    let ch = get("channel_poiseuille");
+    assert!(
+        ch.ibm.is_none() && ch.cell.is_none() && ch.particle.is_none() && ch.adhesion.is_none()
+    );
+    let ca = get("cell_alone");
+    assert!(
+        ca.ibm.is_some() && ca.cell.is_some() && ca.particle.is_none() && ca.adhesion.is_none()
+    );
+    let mut c = capillary_cases::scenes::find("cell_over_adhering_particle")
+        .unwrap()
+        .config()
+        .unwrap();
+    c.lattice.n_h = 24;
+    c.particle.as_mut().unwrap().mechanics = capillary_cases::config::ParticleMechanics::Fixed;
+    let fixed = Scene::build(&c, &BuildOptions::default()).unwrap();
+    assert!(
+        fixed.adhesion.is_none(),
+        "no kinetics for a fixed particle (physics.md §7.2)"
+    );
+    assert_eq!(
+        fixed.sample().n_l,
+        Some(1.0),
+        "N_L ≡ 1 for the fixed particle (physics.md §7.2)"
+    );
+}
+
+#[test]
+fn plain_channel_holds_the_poiseuille_profile() {
+    // physics.md §9.1 A: Zou–He parabolic inlet, pressure outlet, on-node walls; relative L2 error < 1e-3
+    let mut cfg = capillary_cases::scenes::find("channel_poiseuille")
+        .unwrap()
+        .config()
+        .unwrap();
+    cfg.lattice.n_h = 24;
+    let mut s = Scene::build(&cfg, &BuildOptions::default()).unwrap();
+    for _ in 0..2000 {
+        s.step().unwrap();
+    }
+    let lat = s.fluid.lattice();
+    let (i, h, u_max) = (lat.nx / 2, (lat.ny - 1) as f64, s.units.u_max());
+    let (mut num, mut den) = (0.0, 0.0);
+    for j in 0..lat.ny {
+        let y = j as f64;
+        let exact = 4.0 * u_max * y * (h - y) / (h * h);
+        let u = s.fluid.velocity()[lat.index(i, j)];
+        num += (u.x - exact).powi(2) + u.y.powi(2);
+        den += exact * exact;
+    }
+    let err = (num / den).sqrt();
+    assert!(
+        err < 1e-3,
+        "Poiseuille relative L2 error {err} >= 1e-3 (analytic, physics.md §9.1)"
+    );
+}

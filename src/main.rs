@@ -1,0 +1,255 @@
+//! `capillary` — command-line front end of the capillary workspace.
+//!
+//! ```text
+//! capillary run [SCENE.toml] [--out DIR] [--resume] [--profile] [--threads serial|rayon]
+//! capillary sweep [SWEEP.toml] [--out DIR] [--jobs N]
+//! capillary scenes
+//! capillary info SCENE.toml
+//! ```
+//!
+//! `run` without a file runs the embedded default scene (a circular cell over a soft adhering particle,
+//! h/b = 0.25) and writes to `out/<scene>/`; a registered scene name (see `capillary scenes`) is accepted in
+//! place of a file. `sweep` without a file runs the study's matrix under `out/<sweep>/<case>/`, cases in
+//! parallel, skipping finished ones. Invalid input exits with status 2 and a message naming the field, its value
+//! and the accepted range; nothing is written before the configuration is valid.
+
+use anyhow::{Context, Result, bail};
+use capillary_cases::config::SceneConfig;
+use capillary_cases::run::{CaseOutcome, RunEvent, RunOptions, run_case, run_sweep};
+use capillary_cases::scenes::{self, SCENES};
+use capillary_cases::sweep::SweepConfig;
+use capillary_cases::table::ParameterTable;
+use clap::{Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "capillary",
+    version,
+    about = "Deformable cells and adhering carriers in a capillary (D2Q9 LBM + MLS IBM)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ThreadsArg {
+    /// One thread.
+    Serial,
+    /// rayon over rows (bitwise identical results).
+    Rayon,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run one scene (default: the embedded cell-over-soft-particle scene).
+    Run {
+        /// Scene TOML file or registered scene name.
+        scene: Option<String>,
+        /// Output directory (default: out/<scene name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Continue from checkpoint.json in the output directory.
+        #[arg(long)]
+        resume: bool,
+        /// Print wall-clock time per stage of the coupled step.
+        #[arg(long)]
+        profile: bool,
+        /// Fluid kernel threads.
+        #[arg(long, value_enum)]
+        threads: Option<ThreadsArg>,
+    },
+    /// Run a sweep (default: the study's matrix); finished cases are skipped.
+    Sweep {
+        /// Sweep TOML file.
+        sweep: Option<PathBuf>,
+        /// Root output directory (default: out/<sweep name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Cases run at once (default: sweep file's parallel_cases, else the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
+    /// List the registered scenes.
+    Scenes,
+    /// Validate a scene and print its parameter table (writes nothing).
+    Info {
+        /// Scene TOML file or registered scene name.
+        scene: String,
+    },
+}
+
+fn load_scene(arg: Option<&str>) -> Result<SceneConfig> {
+    match arg {
+        None => Ok(SceneConfig::from_toml_str(
+            capillary_cases::DEFAULT_SCENE_TOML,
+            "<embedded default scene>",
+        )?),
+        Some(s) => {
+            let p = Path::new(s);
+            if p.is_file() {
+                Ok(SceneConfig::from_toml_file(p)?)
+            } else if let Ok(e) = scenes::find(s) {
+                Ok(e.config()?)
+            } else {
+                bail!(
+                    "`{s}` is neither a readable file nor a registered scene (see `capillary scenes`)"
+                )
+            }
+        }
+    }
+}
+
+fn cmd_run(
+    scene: Option<String>,
+    out: Option<PathBuf>,
+    resume: bool,
+    profile: bool,
+    threads: Option<ThreadsArg>,
+) -> Result<()> {
+    let cfg = load_scene(scene.as_deref())?;
+    // validate before anything touches the disk
+    cfg.validate()?;
+    let out_dir = out.unwrap_or_else(|| Path::new("out").join(&cfg.name));
+    let threads = threads.map(|t| match t {
+        ThreadsArg::Serial => lbm_core::Threads::Serial,
+        ThreadsArg::Rayon => lbm_core::Threads::Rayon,
+    });
+    let opts = RunOptions {
+        out_dir: out_dir.clone(),
+        resume,
+        threads,
+        cache_dir: None,
+        max_steps: None,
+        profile,
+    };
+    let bar = ProgressBar::new(1);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40.cyan/blue} {msg} ETA {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut on_event = |ev: RunEvent| match ev {
+        RunEvent::Table(t) => println!("{t}"),
+        RunEvent::Message(m) => bar.println(m),
+        RunEvent::Progress(p) => {
+            bar.set_length(p.total);
+            bar.set_position(p.step);
+            bar.set_message(format!(
+                "t·u_max/H = {:.3}/{}  step {}/{}",
+                p.t_star, p.t_end, p.step, p.total
+            ));
+        }
+    };
+    let summary = run_case(&cfg, &opts, &mut on_event)?;
+    bar.finish_and_clear();
+    println!("{}", serde_json::to_string_pretty(&summary)?);
+    println!("output written to {}", out_dir.display());
+    Ok(())
+}
+
+fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) -> Result<()> {
+    let (sc, dir) = match &sweep {
+        None => (SweepConfig::study()?, None),
+        Some(p) => {
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            (
+                SweepConfig::from_toml_str(&text, &p.display().to_string())?,
+                p.parent().map(Path::to_path_buf),
+            )
+        }
+    };
+    // expand and validate every case before running any
+    let cases = sc.expand(dir.as_deref())?;
+    let root = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
+    let jobs = jobs
+        .or(sc.parallel_cases)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    println!(
+        "sweep `{}`: {} cases, {} at a time, under {}",
+        sc.name,
+        cases.len(),
+        jobs,
+        root.display()
+    );
+    let bar = ProgressBar::new(cases.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "[{elapsed_precise}] {bar:40.cyan/blue} {pos}/{len} cases ETA {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let on_case = |name: &str, o: &CaseOutcome| {
+        let line = match o {
+            CaseOutcome::Done(s) => format!("done    {name} ({:.1} s)", s.wall_seconds),
+            CaseOutcome::Skipped(_) => format!("skipped {name} (finished earlier)"),
+            CaseOutcome::Failed(e) => format!("FAILED  {name}: {e}"),
+        };
+        bar.println(line);
+        bar.inc(1);
+    };
+    let results = run_sweep(&cases, &root, jobs, &on_case);
+    bar.finish_and_clear();
+    let failed = results
+        .iter()
+        .filter(|(_, o)| matches!(o, CaseOutcome::Failed(_)))
+        .count();
+    println!("{} cases: {} failed", results.len(), failed);
+    if failed > 0 {
+        bail!("{failed} sweep case(s) failed");
+    }
+    Ok(())
+}
+
+fn cmd_info(scene: &str) -> Result<()> {
+    let cfg = load_scene(Some(scene))?;
+    let conv = cfg.validate()?;
+    let t = ParameterTable::new(&cfg, &conv)?;
+    println!("{}", t.to_markdown());
+    Ok(())
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let r = match cli.command {
+        Command::Run {
+            scene,
+            out,
+            resume,
+            profile,
+            threads,
+        } => cmd_run(scene, out, resume, profile, threads),
+        Command::Sweep { sweep, out, jobs } => cmd_sweep(sweep, out, jobs),
+        Command::Scenes => {
+            for e in SCENES {
+                println!("{:<26} {}", e.name, e.summary);
+            }
+            Ok(())
+        }
+        Command::Info { scene } => cmd_info(&scene),
+    };
+    if let Err(e) = r {
+        eprintln!("error: {e:#}");
+        let code = if e
+            .downcast_ref::<capillary_cases::CasesError>()
+            .is_some_and(|c| {
+                matches!(
+                    c,
+                    capillary_cases::CasesError::OutOfRange { .. }
+                        | capillary_cases::CasesError::Inconsistent(_)
+                        | capillary_cases::CasesError::Parse { .. }
+                        | capillary_cases::CasesError::Units(_)
+                        | capillary_cases::CasesError::UnknownScene(_)
+                )
+            }) {
+            2
+        } else {
+            1
+        };
+        std::process::exit(code);
+    }
+}
