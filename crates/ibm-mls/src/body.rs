@@ -15,7 +15,7 @@ pub enum MarkerForcing<'a> {
     /// length of boundary per Δx of shell thickness] acting **on the fluid** (e.g. membrane elastic forces, already
     /// signed as the force the membrane exerts on the fluid). They are spread as they are.
     Force(&'a [Vec2]),
-    /// Direct forcing: the body gives the desired marker velocities U^d_l [lu] (rigid or fixed bodies); the IBM
+    /// Direct forcing: the body gives the desired marker velocities U^d_l \[lu\] (rigid or fixed bodies); the IBM
     /// computes the force that imposes them.
     Velocity(&'a [Vec2]),
 }
@@ -24,16 +24,16 @@ pub enum MarkerForcing<'a> {
 ///
 /// Implementors are usually one-step borrowing adapters around a membrane or rigid body.
 pub trait LagrangianBody {
-    /// Marker positions X_l [lu] (element centroids). May lie outside `[0, n)` on a periodic axis (wrapped).
+    /// Marker positions X_l \[lu\] (element centroids). May lie outside `[0, n)` on a periodic axis (wrapped).
     fn marker_positions(&self) -> &[Pt2];
-    /// Element length ds_l [lu] per marker, aligned with [`LagrangianBody::marker_positions`].
+    /// Element length ds_l \[lu\] per marker, aligned with [`LagrangianBody::marker_positions`].
     fn marker_weights(&self) -> &[f64];
     /// The marker forcing: prescribed forces or prescribed velocities.
     fn forcing(&self) -> MarkerForcing<'_>;
-    /// Receives the fluid velocity interpolated at the markers [lu] *after* this step's forcing: the velocity the
+    /// Receives the fluid velocity interpolated at the markers \[lu\] *after* this step's forcing: the velocity the
     /// fluid will report there (see [`crate::Ibm::couple`]).
     fn receive_velocities(&mut self, u: &[Vec2]);
-    /// Receives, for velocity-prescribing bodies, the direct-forcing reaction per marker [lu force per unit depth]:
+    /// Receives, for velocity-prescribing bodies, the direct-forcing reaction per marker \[lu force per unit depth\]:
     /// the force **on the body**, −c_l F_l Δx (minus the force on the fluid). Default: ignored.
     fn receive_forces(&mut self, f: &[Vec2]) {
         let _ = f;
@@ -44,11 +44,11 @@ pub trait LagrangianBody {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Element {
-    /// Centroid (midpoint) [lu]: the marker position.
+    /// Centroid (midpoint) \[lu\]: the marker position.
     pub centroid: Pt2,
-    /// Outward unit normal (t_y, −t_x) for a counter-clockwise chain [dimensionless].
+    /// Outward unit normal (t_y, −t_x) for a counter-clockwise chain \[dimensionless\].
     pub normal: Vec2,
-    /// Length l [lu]: the marker weight ds.
+    /// Length l \[lu\]: the marker weight ds.
     pub length: f64,
 }
 
@@ -110,7 +110,7 @@ pub fn chain_elements(vertices: &[Pt2]) -> Result<Vec<Element>, IbmError> {
     Ok(out)
 }
 
-/// Signed area of a closed chain by the shoelace formula [lu²]; positive for counter-clockwise order.
+/// Signed area of a closed chain by the shoelace formula \[lu²\]; positive for counter-clockwise order.
 pub fn chain_signed_area(vertices: &[Pt2]) -> f64 {
     let n = vertices.len();
     (0..n)
@@ -143,7 +143,7 @@ pub fn split_to_vertices(
     Ok(())
 }
 
-/// A circle of `n` vertices, counter-clockwise, centre `c`, radius `r` [lu]; vertex k at angle 2πk/n + `phase`.
+/// A circle of `n` vertices, counter-clockwise, centre `c`, radius `r` \[lu\]; vertex k at angle 2πk/n + `phase`.
 /// A convenience for tests, examples and fixed cylinders.
 pub fn circle_vertices(c: Pt2, r: f64, n: usize, phase: f64) -> Vec<Pt2> {
     (0..n)
@@ -154,7 +154,7 @@ pub fn circle_vertices(c: Pt2, r: f64, n: usize, phase: f64) -> Vec<Pt2> {
         .collect()
 }
 
-/// Total force Σ F_l [lu] and torque Σ (X_l − c) × F_l [lu] (z-component) of point forces about `centre`.
+/// Total force Σ F_l \[lu\] and torque Σ (X_l − c) × F_l \[lu\] (z-component) of point forces about `centre`.
 pub fn total_force_and_torque(points: &[Pt2], forces: &[Vec2], centre: Pt2) -> (Vec2, f64) {
     points
         .iter()
@@ -171,17 +171,17 @@ pub fn total_force_and_torque(points: &[Pt2], forces: &[Vec2], centre: Pt2) -> (
 /// direct-forcing reaction (force on the body per marker).
 #[derive(Debug, Clone)]
 pub struct MarkerSet {
-    /// Marker positions [lu].
+    /// Marker positions \[lu\].
     pub positions: Vec<Pt2>,
-    /// Element lengths ds [lu].
+    /// Element lengths ds \[lu\].
     pub ds: Vec<f64>,
-    /// Desired marker velocities U^d [lu] (Velocity forcing) or marker force densities (Force forcing).
+    /// Desired marker velocities U^d \[lu\] (Velocity forcing) or marker force densities (Force forcing).
     pub prescribed: Vec<Vec2>,
     /// Whether `prescribed` holds velocities (direct forcing) or forces (explicit IBM).
     pub prescribes_velocity: bool,
-    /// Last velocities received [lu].
+    /// Last velocities received \[lu\].
     pub velocities: Vec<Vec2>,
-    /// Last reaction forces received (force on the body) [lu].
+    /// Last reaction forces received (force on the body) \[lu\].
     pub reactions: Vec<Vec2>,
 }
 

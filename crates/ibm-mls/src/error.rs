@@ -44,13 +44,13 @@ pub enum IbmError {
     OutsideDomain {
         /// Marker (or element) index.
         index: usize,
-        /// x position [lu].
+        /// x position \[lu\].
         x: f64,
-        /// y position [lu].
+        /// y position \[lu\].
         y: f64,
-        /// Upper bound along x [lu] (infinite when periodic).
+        /// Upper bound along x \[lu\] (infinite when periodic).
         x_max: f64,
-        /// Upper bound along y [lu] (infinite when periodic).
+        /// Upper bound along y \[lu\] (infinite when periodic).
         y_max: f64,
     },
     /// The MLS moment matrix `A(X) = Σ W_k p_k p_kᵀ` at a marker is singular or its 1-norm condition number exceeds
@@ -61,9 +61,9 @@ pub enum IbmError {
     IllConditioned {
         /// Marker (or probe) index.
         index: usize,
-        /// x position [lu].
+        /// x position \[lu\].
         x: f64,
-        /// y position [lu].
+        /// y position \[lu\].
         y: f64,
         /// Estimated 1-norm condition number (infinite when singular).
         condition: f64,
@@ -85,7 +85,7 @@ pub enum IbmError {
     InvalidElementLength {
         /// Marker index.
         index: usize,
-        /// The value given [lu].
+        /// The value given \[lu\].
         ds: f64,
     },
     /// A body chain is degenerate (fewer than 3 vertices or a zero-length element).

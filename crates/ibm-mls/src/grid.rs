@@ -6,7 +6,7 @@
 
 use crate::{IbmError, Vec2};
 
-/// Squared lattice speed of sound c_s² = 1/3 [lu²/lu²]; the pressure is p = c_s² ρ (physics.md §3.2).
+/// Squared lattice speed of sound c_s² = 1/3 \[lu²/lu²\]; the pressure is p = c_s² ρ (physics.md §3.2).
 pub const CS2: f64 = 1.0 / 3.0;
 
 /// Shape and periodicity of a 2D node grid (lattice units).
@@ -69,14 +69,14 @@ impl GridShape {
         Ok(())
     }
 
-    /// Upper coordinate bounds (x_max, y_max) [lu]: `n − 1` on a wall-bounded axis, infinite on a periodic one.
+    /// Upper coordinate bounds (x_max, y_max) \[lu\]: `n − 1` on a wall-bounded axis, infinite on a periodic one.
     pub fn upper_bounds(&self) -> (f64, f64) {
         let b = |n: usize, p: bool| if p { f64::INFINITY } else { (n - 1) as f64 };
         (b(self.nx, self.periodic_x), b(self.ny, self.periodic_y))
     }
 }
 
-/// Read-only view of density ρ [lu] and velocity u [lu] on the grid, index `j · nx + i`.
+/// Read-only view of density ρ \[lu\] and velocity u \[lu\] on the grid, index `j · nx + i`.
 ///
 /// With lbm-core (Guo forcing) `u` is the force-shifted velocity `(Σ f_i e_i + F/2)/ρ` of the force field present
 /// when its macroscopic fields were computed; see [`crate::DirectForcingScheme`] for which velocity to pass.
@@ -84,9 +84,9 @@ impl GridShape {
 pub struct GridView<'a> {
     /// Grid shape.
     pub shape: GridShape,
-    /// Density per node [lu], length `nx · ny`.
+    /// Density per node \[lu\], length `nx · ny`.
     pub rho: &'a [f64],
-    /// Velocity per node [lu], length `nx · ny`.
+    /// Velocity per node \[lu\], length `nx · ny`.
     pub u: &'a [Vec2],
 }
 
@@ -112,13 +112,13 @@ impl GridView<'_> {
     }
 }
 
-/// Mutable view of the Eulerian body-force density f [force per node = per unit volume, lu], index `j · nx + i`.
+/// Mutable view of the Eulerian body-force density f \[force per node = per unit volume, lu\], index `j · nx + i`.
 /// Every function of this crate *adds* to it; the caller clears it once per step.
 #[derive(Debug)]
 pub struct GridForceMut<'a> {
     /// Grid shape.
     pub shape: GridShape,
-    /// Body-force density per node [lu], length `nx · ny`.
+    /// Body-force density per node \[lu\], length `nx · ny`.
     pub force: &'a mut [Vec2],
 }
 

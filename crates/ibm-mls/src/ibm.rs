@@ -26,7 +26,7 @@ pub enum Spreading {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DirectForcingScheme {
-    /// γ = 2, the workspace default (physics.md §5.4, last paragraph [derived]). Pass as `GridView::u` the
+    /// γ = 2, the workspace default (physics.md §5.4, last paragraph \[derived\]). Pass as `GridView::u` the
     /// velocity of the current populations with the force already in the field at entry (for lbm-core: fill the
     /// other forces, `compute_macroscopic()`, then couple; with an empty field this is the unforced u*). The force
     /// then acts only through the Guo half-shift, and the velocity the fluid reports at the markers after forcing is
@@ -58,7 +58,7 @@ pub struct IbmConfig {
     /// Direct-forcing scheme (γ = 2 half-shift, default; or γ = 1 predictor–corrector).
     pub scheme: DirectForcingScheme,
     /// Multi-direct forcing iterations (Luo et al. 2007; Breugem 2012), ≥ 1, default 1: each repeats
-    /// U^(k) = I[u + Δf^(k)/(γρ)], F += γρ(U^d − U^(k)), Δf += S(F increment). More iterations lower the no-slip
+    /// U^(k) = I\[u + Δf^(k)/(γρ)\], F += γρ(U^d − U^(k)), Δf += S(F increment). More iterations lower the no-slip
     /// residual at the cost of one interpolation and one spreading each (an accuracy/cost knob).
     pub iterations: usize,
 }
@@ -94,11 +94,11 @@ pub struct ForcingReport {
     pub velocity_markers: usize,
     /// Markers with prescribed force.
     pub force_markers: usize,
-    /// max_l |U_l − U^d_l| [lu] over velocity markers after the last iteration, with U_l the post-force velocity.
+    /// max_l |U_l − U^d_l| \[lu\] over velocity markers after the last iteration, with U_l the post-force velocity.
     pub max_slip: f64,
-    /// RMS of |U_l − U^d_l| [lu] over velocity markers after the last iteration.
+    /// RMS of |U_l − U^d_l| \[lu\] over velocity markers after the last iteration.
     pub rms_slip: f64,
-    /// Σ_l c_l F_l Δx [lu]: total force put into the fluid this pass (= Σ_k f_k Δx² added to the field).
+    /// Σ_l c_l F_l Δx \[lu\]: total force put into the fluid this pass (= Σ_k f_k Δx² added to the field).
     pub total_force_on_fluid: Vec2,
 }
 
@@ -194,22 +194,22 @@ impl<K: Kernel> Ibm<K> {
         &self.stencils
     }
 
-    /// Spreading coefficients c_l [dimensionless] (ds_l/Δx, or ε_l ds_l/Δx).
+    /// Spreading coefficients c_l \[dimensionless\] (ds_l/Δx, or ε_l ds_l/Δx).
     pub fn coefficients(&self) -> &[f64] {
         &self.coeff
     }
 
-    /// Marker force densities F_l [lu] of the last forcing pass (force on the fluid per unit volume).
+    /// Marker force densities F_l \[lu\] of the last forcing pass (force on the fluid per unit volume).
     pub fn marker_forces(&self) -> &[Vec2] {
         &self.force
     }
 
-    /// Post-force marker velocities U_l [lu] of the last forcing pass.
+    /// Post-force marker velocities U_l \[lu\] of the last forcing pass.
     pub fn marker_velocities(&self) -> &[Vec2] {
         &self.u_m
     }
 
-    /// Rebuilds the support cache for markers at `positions` [lu] with element lengths `ds` [lu] on `shape`.
+    /// Rebuilds the support cache for markers at `positions` \[lu\] with element lengths `ds` \[lu\] on `shape`.
     /// Call once per step (after the markers moved), before interpolating or spreading.
     ///
     /// Errors: length mismatch, non-positive ds, a grid too small for the kernel, a marker outside the domain,
@@ -288,7 +288,7 @@ impl<K: Kernel> Ibm<K> {
         }
     }
 
-    /// Interpolates a vector field at the cached markers: `out[l] = Σ_k φ_k(X_l) field[k]` (physics.md §5.3).
+    /// Interpolates a vector field at the cached markers: `out\[l\] = Σ_k φ_k(X_l) field\[k\]` (physics.md §5.3).
     /// Overwrites `out`. Units: those of the field.
     pub fn interpolate_vector_into(
         &self,
@@ -306,7 +306,7 @@ impl<K: Kernel> Ibm<K> {
         Ok(())
     }
 
-    /// Interpolates a scalar field at the cached markers: `out[l] = Σ_k φ_k(X_l) field[k]`. Overwrites `out`.
+    /// Interpolates a scalar field at the cached markers: `out\[l\] = Σ_k φ_k(X_l) field\[k\]`. Overwrites `out`.
     pub fn interpolate_scalar_into(
         &self,
         shape: &GridShape,
@@ -321,10 +321,10 @@ impl<K: Kernel> Ibm<K> {
         Ok(())
     }
 
-    /// Spreads marker force densities F_l [lu] to the grid: `f_k += Σ_l c_l φ_k(X_l) F_l` (physics.md §5.5), the
+    /// Spreads marker force densities F_l \[lu\] to the grid: `f_k += Σ_l c_l φ_k(X_l) F_l` (physics.md §5.5), the
     /// exact transpose of interpolation scaled by c_l. Adds to the field, never overwrites.
     ///
-    /// Conservation: Σ_k f_k Δx² = Σ_l c_l F_l Δx; adjointness: Σ_l c_l U_l·F_l = Σ_k u_k·f_k for U = I[u].
+    /// Conservation: Σ_k f_k Δx² = Σ_l c_l F_l Δx; adjointness: Σ_l c_l U_l·F_l = Σ_k u_k·f_k for U = I\[u\].
     pub fn spread_into(&self, forces: &[Vec2], out: &mut GridForceMut<'_>) -> Result<(), IbmError> {
         out.validate()?;
         self.cached_shape(&out.shape, forces.len())?;
@@ -337,7 +337,7 @@ impl<K: Kernel> Ibm<K> {
         Ok(())
     }
 
-    /// Direct forcing of all cached markers towards the desired velocities `desired` [lu] (physics.md §5.4):
+    /// Direct forcing of all cached markers towards the desired velocities `desired` \[lu\] (physics.md §5.4):
     /// F_l = γ ρ_l (U^d_l − U_l), spread with [`Ibm::spread_into`], repeated `config.iterations` times
     /// (multi-direct), where U_l = Σ_k φ_k (u_k + Δf_k/(γ ρ_k)) and Δf is what this call added to the field.
     ///
@@ -368,7 +368,7 @@ impl<K: Kernel> Ibm<K> {
     /// 3. Spread the forces of [`MarkerForcing::Force`] bodies (membranes).
     /// 4. Direct-force the [`MarkerForcing::Velocity`] bodies (rigid, fixed), `config.iterations` times; the velocity
     ///    they correct already includes step 3's forces.
-    /// 5. Give every body its post-force velocities U_l = I[u + Δf/(γρ)] (the velocity the fluid will report at its
+    /// 5. Give every body its post-force velocities U_l = I\[u + Δf/(γρ)\] (the velocity the fluid will report at its
     ///    markers), and velocity bodies their reactions −c_l F_l (force on the body).
     ///
     /// Adds to `force`; the caller clears it once per step before adding drives. Allocation-free once the buffers

@@ -18,7 +18,7 @@ use nalgebra::{Matrix3, Vector3};
 /// Largest support of any kernel of this crate (4 × 4 nodes, Peskin's 4-point function).
 pub const MAX_SUPPORT: usize = 16;
 
-/// Support of one point: up to [`MAX_SUPPORT`] node indices and weights φ_k [dimensionless].
+/// Support of one point: up to [`MAX_SUPPORT`] node indices and weights φ_k \[dimensionless\].
 ///
 /// Invariants (tested): Σ φ_k = 1; for [`Mls`] also Σ φ_k x_k = X (linear reproduction).
 #[derive(Debug, Clone, Copy)]
@@ -54,7 +54,7 @@ impl Stencil {
     pub fn nodes(&self) -> &[u32] {
         &self.nodes[..self.len()]
     }
-    /// Weights φ_k [dimensionless], aligned with [`Stencil::nodes`].
+    /// Weights φ_k \[dimensionless\], aligned with [`Stencil::nodes`].
     #[inline]
     pub fn phi(&self) -> &[f64] {
         &self.phi[..self.len()]
@@ -80,7 +80,7 @@ impl Stencil {
     }
 }
 
-/// x and y derivatives ∂φ_k/∂X, ∂φ_k/∂Y [1/Δx] of a [`Stencil`]'s weights, aligned with its nodes.
+/// x and y derivatives ∂φ_k/∂X, ∂φ_k/∂Y \[1/Δx\] of a [`Stencil`]'s weights, aligned with its nodes.
 ///
 /// Invariants (tested): Σ ∂_Xφ_k = 0, Σ ∂_Xφ_k x_k = 1, Σ ∂_Xφ_k y_k = 0 (and y alike), so ∇ of a linear field is
 /// exact.
@@ -120,7 +120,7 @@ pub trait Kernel: Copy + Send + Sync + 'static + core::fmt::Debug {
     /// Nodes per axis of the support; a grid axis needs at least this many nodes.
     const WIDTH: usize;
 
-    /// Builds the stencil of point `x` [lu] (`index` names it in errors), and its gradient when `grad` is given.
+    /// Builds the stencil of point `x` \[lu\] (`index` names it in errors), and its gradient when `grad` is given.
     ///
     /// Errors: [`IbmError::OutsideDomain`] if `x` is not finite or outside `[0, n − 1]` on a non-periodic axis;
     /// [`IbmError::IllConditioned`] (MLS only) if the moment matrix is singular or too badly conditioned. Positions
@@ -177,7 +177,7 @@ fn wrap_index(i: i64, n: usize) -> usize {
 /// ∂_X γ = A⁻¹(∂_X p(0) − (∂_X A) γ), ∂_X A = Σ_k (∂_X W_k) p_k p_kᵀ, ∂_X φ_k = (∂_X γ)ᵀ p_k W_k + γᵀ p_k ∂_X W_k.
 ///
 /// Near a non-periodic wall the block is clamped inside the domain (wall nodes in, none outside)
-/// [assumption, physics.md §5.2]; on a periodic axis it wraps. The 1-norm condition number of A is checked against
+/// \[assumption, physics.md §5.2\]; on a periodic axis it wraps. The 1-norm condition number of A is checked against
 /// [`Mls::max_condition`]; beyond it (or if A is singular) [`Kernel::build`] returns [`IbmError::IllConditioned`].
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -187,7 +187,7 @@ pub struct Mls<W: WeightFunction> {
 }
 
 impl<W: WeightFunction> Mls<W> {
-    /// Default condition-number limit 10⁸ [dimensionless]. The default weights stay below about 10³ everywhere, walls
+    /// Default condition-number limit 10⁸ \[dimensionless\]. The default weights stay below about 10³ everywhere, walls
     /// and corners included (tested), so the limit only fires on a degenerate custom weight.
     pub const DEFAULT_MAX_CONDITION: f64 = 1e8;
 

@@ -18,7 +18,7 @@
 //!
 //! ## Units and conventions
 //! Lattice units throughout: Δx = Δt = 1, ρ0 = 1, c_s² = 1/3, p = c_s² ρ. Node (i, j) sits at (i, j), flat index
-//! `j·nx + i`; non-periodic axes have on-node walls at the first and last node and span [0, n − 1]; periodic axes
+//! `j·nx + i`; non-periodic axes have on-node walls at the first and last node and span \[0, n − 1\]; periodic axes
 //! wrap (positions may be given unwrapped). Grid force fields are force densities (per node = per unit volume) and
 //! every function **adds** to them. Marker forces F_l are force densities on the fluid; the force of marker l on the
 //! fluid is c_l F_l Δx (per unit depth), and the force **on the body** is its opposite. Bodies are counter-clockwise

@@ -3,23 +3,23 @@
 
 use crate::{CS2, Element, GridView, IbmError, Kernel, Pt2, Stencil, StencilGradient, Vec2};
 
-/// Velocity-gradient tensor, entry (α, β) = ∂u_α/∂x_β [1/lu·lu] = [lu/lu].
+/// Velocity-gradient tensor, entry (α, β) = ∂u_α/∂x_β \[1/lu·lu\] = \[lu/lu\].
 pub type Mat2 = nalgebra::Matrix2<f64>;
 
 /// Fields sampled at one point by a kernel.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FieldSample {
-    /// Density ρ [lu].
+    /// Density ρ \[lu\].
     pub rho: f64,
-    /// Pressure p = c_s² ρ [lu].
+    /// Pressure p = c_s² ρ \[lu\].
     pub pressure: f64,
-    /// Velocity u [lu].
+    /// Velocity u \[lu\].
     pub u: Vec2,
-    /// Velocity gradient ∇u, entry (α, β) = ∂u_α/∂x_β [lu], from the kernel's shape-function derivatives.
+    /// Velocity gradient ∇u, entry (α, β) = ∂u_α/∂x_β \[lu\], from the kernel's shape-function derivatives.
     pub grad_u: Mat2,
 }
 
-/// Samples ρ, p = c_s²ρ, u and ∇u at point `x` [lu]: ρ(X) = Σ φ_k ρ_k, u(X) = Σ φ_k u_k,
+/// Samples ρ, p = c_s²ρ, u and ∇u at point `x` \[lu\]: ρ(X) = Σ φ_k ρ_k, u(X) = Σ φ_k u_k,
 /// ∂_β u_α(X) = Σ_k ∂_β φ_k u_α,k. Exact for linear fields with [`crate::Mls`] (anywhere, walls included).
 /// `index` names the point in errors.
 pub fn sample<K: Kernel>(
@@ -61,16 +61,16 @@ fn sample_with(st: &Stencil, g: &StencilGradient, grid: &GridView<'_>) -> FieldS
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProbeParams {
-    /// Probe distance h along the outward normal [Δx], default 1.2 (the study, physics.md §5.6).
+    /// Probe distance h along the outward normal \[Δx\], default 1.2 (the study, physics.md §5.6).
     pub distance: f64,
-    /// Dynamic viscosity μ = ρ0 ν [lu] (ν = c_s²(τ − ½) for BGK).
+    /// Dynamic viscosity μ = ρ0 ν \[lu\] (ν = c_s²(τ − ½) for BGK).
     pub mu: f64,
-    /// Reference pressure p_ref [lu] subtracted from p (no effect on the net force of a closed chain).
+    /// Reference pressure p_ref \[lu\] subtracted from p (no effect on the net force of a closed chain).
     pub p_ref: f64,
 }
 
 impl ProbeParams {
-    /// Probe parameters with the study's distance 1.2 Δx, viscosity `mu` [lu] and p_ref = 0.
+    /// Probe parameters with the study's distance 1.2 Δx, viscosity `mu` \[lu\] and p_ref = 0.
     pub fn new(mu: f64) -> Result<Self, IbmError> {
         let p = Self {
             distance: 1.2,
@@ -112,16 +112,16 @@ impl ProbeParams {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ElementLoad {
-    /// Pressure at the probe (wall-corrected if accelerations were given), minus p_ref [lu].
+    /// Pressure at the probe (wall-corrected if accelerations were given), minus p_ref \[lu\].
     pub pressure: f64,
-    /// Pressure force −(p − p_ref) n l [lu force per unit depth], on the body.
+    /// Pressure force −(p − p_ref) n l \[lu force per unit depth\], on the body.
     pub pressure_force: Vec2,
-    /// Viscous force (τ·n) l, τ = μ(∇u + ∇uᵀ) [lu force per unit depth], on the body.
+    /// Viscous force (τ·n) l, τ = μ(∇u + ∇uᵀ) \[lu force per unit depth\], on the body.
     pub viscous_force: Vec2,
 }
 
 impl ElementLoad {
-    /// Total element force F_l = −(p − p_ref) n l + (τ·n) l [lu], on the body.
+    /// Total element force F_l = −(p − p_ref) n l + (τ·n) l \[lu\], on the body.
     pub fn force(&self) -> Vec2 {
         self.pressure_force + self.viscous_force
     }
@@ -130,13 +130,13 @@ impl ElementLoad {
 /// Sum of element loads and its moment.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LoadReport {
-    /// Σ_l F_l [lu force per unit depth], on the body.
+    /// Σ_l F_l \[lu force per unit depth\], on the body.
     pub force: Vec2,
-    /// Pressure part Σ_l −(p_l − p_ref) n_l l_l [lu].
+    /// Pressure part Σ_l −(p_l − p_ref) n_l l_l \[lu\].
     pub pressure_force: Vec2,
-    /// Viscous part Σ_l (τ_l·n_l) l_l [lu].
+    /// Viscous part Σ_l (τ_l·n_l) l_l \[lu\].
     pub viscous_force: Vec2,
-    /// Σ_l (X_l − c) × F_l about the given centre [lu], z-component.
+    /// Σ_l (X_l − c) × F_l about the given centre \[lu\], z-component.
     pub torque: f64,
 }
 

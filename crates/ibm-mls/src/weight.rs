@@ -10,19 +10,19 @@ use crate::IbmError;
 pub trait WeightFunction: Copy + Send + Sync + 'static + core::fmt::Debug {
     /// Short name, used in error messages and bench labels.
     const NAME: &'static str;
-    /// Support radius r_w [Δx]: the weight vanishes beyond this distance along each axis.
+    /// Support radius r_w \[Δx\]: the weight vanishes beyond this distance along each axis.
     fn support(&self) -> f64;
-    /// w(r), r ≥ 0 the distance divided by the support radius [dimensionless]. Must be ≥ 0.
+    /// w(r), r ≥ 0 the distance divided by the support radius \[dimensionless\]. Must be ≥ 0.
     fn weight(&self, r: f64) -> f64;
-    /// dw/dr at r ≥ 0 [dimensionless].
+    /// dw/dr at r ≥ 0 \[dimensionless\].
     fn weight_derivative(&self, r: f64) -> f64;
 }
 
 /// Exponential (Gaussian-like) weight, the default (physics.md §5.2):
-/// `w(r) = exp[−(r/α)²]` for r ≤ 1, else 0, with α = 0.3 and support r_w = 1.5 Δx.
+/// `w(r) = exp\[−(r/α)²\]` for r ≤ 1, else 0, with α = 0.3 and support r_w = 1.5 Δx.
 ///
 /// Source: melt_IBM `um_MLS_3d.f90` (`Weight_W3`; part.in WCON = 0.3, WSCL = 1.5), the de Tullio/Verzicco lineage of
-/// the study; chosen as default for that reason [assumption, physics.md §10.3].
+/// the study; chosen as default for that reason \[assumption, physics.md §10.3\].
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Exponential {
@@ -31,12 +31,12 @@ pub struct Exponential {
 }
 
 impl Exponential {
-    /// Default shape parameter α = 0.3 [dimensionless].
+    /// Default shape parameter α = 0.3 \[dimensionless\].
     pub const DEFAULT_ALPHA: f64 = 0.3;
     /// Default support radius r_w = 1.5 Δx.
     pub const DEFAULT_SUPPORT: f64 = 1.5;
 
-    /// A weight with shape parameter `alpha` ∈ (0, 1] and support radius `support` ∈ [1, 2] Δx.
+    /// A weight with shape parameter `alpha` ∈ (0, 1] and support radius `support` ∈ \[1, 2\] Δx.
     ///
     /// The MLS stencil is the 3×3 node block around the nearest node, so a radius above 1.5 Δx only adds weight to
     /// nodes that are already in the block; below 1 Δx the moment matrix becomes singular at nodes.
@@ -107,7 +107,7 @@ impl CubicSpline {
     /// Default support radius r_w = 1.6 Δx.
     pub const DEFAULT_SUPPORT: f64 = 1.6;
 
-    /// A cubic spline with support radius `support` ∈ [1, 2] Δx (see [`Exponential::new`] for the range).
+    /// A cubic spline with support radius `support` ∈ \[1, 2\] Δx (see [`Exponential::new`] for the range).
     pub fn new(support: f64) -> Result<Self, IbmError> {
         check_support("CubicSpline::support", support)?;
         Ok(Self { support })

@@ -10,11 +10,16 @@
 //!   (→ −4πμΩR² as h → 0). MLS interpolates this curved field to second order: measured 2e-3 (exponential), 2e-4 (cubic); tolerance 5e-3.
 
 use ibm_mls::{
-    CS2, GridShape, GridView, MlsCubic, MlsExponential, ProbeParams, Pt2, Vec2, chain_elements, circle_vertices,
-    probe_loads_into, Kernel,
+    CS2, GridShape, GridView, Kernel, MlsCubic, MlsExponential, ProbeParams, Pt2, Vec2,
+    chain_elements, circle_vertices, probe_loads_into,
 };
 
-const SHAPE: GridShape = GridShape { nx: 64, ny: 64, periodic_x: false, periodic_y: false };
+const SHAPE: GridShape = GridShape {
+    nx: 64,
+    ny: 64,
+    periodic_x: false,
+    periodic_y: false,
+};
 const N: usize = 200;
 const R: f64 = 10.0;
 
@@ -43,8 +48,15 @@ fn fields(p: impl Fn(f64, f64) -> f64, u: impl Fn(f64, f64) -> Vec2) -> (Vec<f64
 fn linear_pressure<K: Kernel>(kernel: K) {
     let g = Vec2::new(1e-3, -4e-4);
     let c = centre();
-    let (rho, u) = fields(|x, y| 0.34 + g.x * (x - c.x) + g.y * (y - c.y), |_, _| Vec2::zeros());
-    let grid = GridView { shape: SHAPE, rho: &rho, u: &u };
+    let (rho, u) = fields(
+        |x, y| 0.34 + g.x * (x - c.x) + g.y * (y - c.y),
+        |_, _| Vec2::zeros(),
+    );
+    let grid = GridView {
+        shape: SHAPE,
+        rho: &rho,
+        u: &u,
+    };
     let el = chain_elements(&circle_vertices(c, R, N, 0.01)).unwrap();
     let params = ProbeParams::new(0.05).unwrap();
     let mut out = vec![Default::default(); N];
@@ -52,9 +64,22 @@ fn linear_pressure<K: Kernel>(kernel: K) {
     let (rc, l) = polygon();
     let exact = -g * ((rc + params.distance) * l * N as f64 / 2.0);
     let err = (rep.force - exact).norm() / exact.norm();
-    println!("{}: linear p, probe force {:?} vs exact {:?}, rel err {err:.2e}", K::NAME, rep.force, exact);
-    assert!(err < 1e-9, "{}: probe pressure force rel. error {err} > 1e-9 (analytic polygon sum)", K::NAME);
-    assert!(rep.viscous_force.norm() < 1e-14, "no viscous force in a fluid at rest: {:?}", rep.viscous_force);
+    println!(
+        "{}: linear p, probe force {:?} vs exact {:?}, rel err {err:.2e}",
+        K::NAME,
+        rep.force,
+        exact
+    );
+    assert!(
+        err < 1e-9,
+        "{}: probe pressure force rel. error {err} > 1e-9 (analytic polygon sum)",
+        K::NAME
+    );
+    assert!(
+        rep.viscous_force.norm() < 1e-14,
+        "no viscous force in a fluid at rest: {:?}",
+        rep.viscous_force
+    );
 
     // With the acceleration correction and a = −g/ρ: wall pressure.
     let acc: Vec<Vec2> = el
@@ -67,7 +92,11 @@ fn linear_pressure<K: Kernel>(kernel: K) {
     let rep = probe_loads_into(&kernel, &grid, &el, Some(&acc), &params, c, &mut out).unwrap();
     let exact = -g * (rc * l * N as f64 / 2.0);
     let err = (rep.force - exact).norm() / exact.norm();
-    assert!(err < 1e-9, "{}: wall-corrected pressure force rel. error {err} > 1e-9", K::NAME);
+    assert!(
+        err < 1e-9,
+        "{}: wall-corrected pressure force rel. error {err} > 1e-9",
+        K::NAME
+    );
 }
 
 #[test]
@@ -92,20 +121,50 @@ fn probe_viscous_torque_of_a_potential_vortex_matches_the_analytic_shear() {
             Vec2::new(-dy, dx) * (k / r2)
         },
     );
-    let grid = GridView { shape: SHAPE, rho: &rho, u: &u };
+    let grid = GridView {
+        shape: SHAPE,
+        rho: &rho,
+        u: &u,
+    };
     let el = chain_elements(&circle_vertices(c, R, N, 0.01)).unwrap();
     let params = ProbeParams::new(mu).unwrap();
     let (rc, l) = polygon();
     let exact = -2.0 * mu * k * N as f64 * l * rc / (rc + params.distance).powi(2);
     let mut out = vec![Default::default(); N];
     for (name, rep) in [
-        ("mls-exponential", probe_loads_into(&MlsExponential::default(), &grid, &el, None, &params, c, &mut out).unwrap()),
-        ("mls-cubic", probe_loads_into(&MlsCubic::default(), &grid, &el, None, &params, c, &mut out).unwrap()),
+        (
+            "mls-exponential",
+            probe_loads_into(
+                &MlsExponential::default(),
+                &grid,
+                &el,
+                None,
+                &params,
+                c,
+                &mut out,
+            )
+            .unwrap(),
+        ),
+        (
+            "mls-cubic",
+            probe_loads_into(&MlsCubic::default(), &grid, &el, None, &params, c, &mut out).unwrap(),
+        ),
     ] {
         let err = (rep.torque - exact).abs() / exact.abs();
-        println!("{name}: vortex torque {:.6e} vs analytic {exact:.6e}, rel err {err:.2e}; |F| = {:.2e}", rep.torque, rep.force.norm());
-        assert!(err < 5e-3, "{name}: probe torque rel. error {err} > 5e-3 (analytic τ_rθ = −2μK/r²; measured 2e-3)");
+        println!(
+            "{name}: vortex torque {:.6e} vs analytic {exact:.6e}, rel err {err:.2e}; |F| = {:.2e}",
+            rep.torque,
+            rep.force.norm()
+        );
+        assert!(
+            err < 5e-3,
+            "{name}: probe torque rel. error {err} > 5e-3 (analytic τ_rθ = −2μK/r²; measured 2e-3)"
+        );
         // By symmetry the net force vanishes; allow the interpolation error of the curved field.
-        assert!(rep.force.norm() < 1e-2 * exact.abs() / R, "{name}: net force {:?} not ≈ 0", rep.force);
+        assert!(
+            rep.force.norm() < 1e-2 * exact.abs() / R,
+            "{name}: net force {:?} not ≈ 0",
+            rep.force
+        );
     }
 }
