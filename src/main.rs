@@ -132,9 +132,19 @@ fn cmd_run(
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
+    // indicatif hides the bar when stderr is not a terminal: then print a line every 10 %
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let started = std::time::Instant::now();
+    let mut next_tenth = 1u64;
     let mut on_event = |ev: RunEvent| match ev {
         RunEvent::Table(t) => println!("{t}"),
-        RunEvent::Message(m) => bar.println(m),
+        RunEvent::Message(m) => {
+            if tty {
+                bar.println(m)
+            } else {
+                eprintln!("{m}")
+            }
+        }
         RunEvent::Progress(p) => {
             bar.set_length(p.total);
             bar.set_position(p.step);
@@ -142,6 +152,15 @@ fn cmd_run(
                 "t·u_max/H = {:.3}/{}  step {}/{}",
                 p.t_star, p.t_end, p.step, p.total
             ));
+            if !tty && p.step * 10 >= next_tenth * p.total {
+                let el = started.elapsed().as_secs_f64();
+                let eta = el * (p.total - p.step) as f64 / p.step.max(1) as f64;
+                eprintln!(
+                    "t·u_max/H = {:.3}/{} (step {}/{}), elapsed {el:.0} s, ETA {eta:.0} s",
+                    p.t_star, p.t_end, p.step, p.total
+                );
+                next_tenth = p.step * 10 / p.total.max(1) + 1;
+            }
         }
     };
     let summary = run_case(&cfg, &opts, &mut on_event)?;
@@ -189,7 +208,11 @@ fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) 
             CaseOutcome::Skipped(_) => format!("skipped {name} (finished earlier)"),
             CaseOutcome::Failed(e) => format!("FAILED  {name}: {e}"),
         };
-        bar.println(line);
+        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+            bar.println(line);
+        } else {
+            eprintln!("{line}");
+        }
         bar.inc(1);
     };
     let results = run_sweep(&cases, &root, jobs, &on_case);

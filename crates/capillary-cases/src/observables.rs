@@ -155,10 +155,10 @@ impl TimeSeries {
         let mut t_detach = None;
         let mut had_bonds = false;
         for s in &self.samples {
-            if let Some(d) = s.delta_p {
-                if dp_max.is_none_or(|(m, _)| d > m) {
-                    dp_max = Some((d, s.t_star));
-                }
+            if let Some(d) = s.delta_p
+                && dp_max.is_none_or(|(m, _)| d > m)
+            {
+                dp_max = Some((d, s.t_star));
             }
             if let Some(r) = s.r_over_h {
                 r_min = Some(r_min.map_or(r, |m: f64| m.min(r)));

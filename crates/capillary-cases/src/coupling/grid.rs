@@ -48,6 +48,36 @@ pub fn sample_clamped<K: Kernel>(
     })
 }
 
+/// Normal-probe hydrodynamic loads (physics.md §5.6, seed eqs. 14–15) with probe points clamped into the domain:
+/// for element l (centroid X_l, outward normal n_l, length l_l), X_p = clamp(X_l + h n_l),
+/// `F_l = −(p(X_p) − p_ref) n_l l_l + μ (∇u + ∇uᵀ)(X_p) n_l l_l` \[lu force per unit depth, on the body\].
+///
+/// Overwrites `out` (one force per element); returns the total. `p_ref` does not change the net force of a closed
+/// chain (Σ n_l l_l = 0).
+///
+/// # Errors
+/// [`CasesError::Physics`] from sampling; [`CasesError::Output`] never.
+pub fn probe_loads_clamped<K: Kernel>(
+    kernel: &K,
+    grid: &GridView<'_>,
+    elements: &[ibm_mls::Element],
+    distance: f64,
+    mu: f64,
+    p_ref: f64,
+    out: &mut [ibm_mls::Vec2],
+) -> Result<ibm_mls::Vec2, CasesError> {
+    debug_assert_eq!(elements.len(), out.len());
+    let mut total = ibm_mls::Vec2::zeros();
+    for (l, (e, o)) in elements.iter().zip(out.iter_mut()).enumerate() {
+        let s = sample_clamped(kernel, grid, l, e.centroid + e.normal * distance)?;
+        let strain = s.grad_u + s.grad_u.transpose();
+        let f = (-(s.pressure - p_ref) * e.normal + mu * (strain * e.normal)) * e.length;
+        *o = f;
+        total += f;
+    }
+    Ok(total)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -77,34 +107,4 @@ mod tests {
         let s = sample_clamped(&MlsExponential::default(), &g, 0, Pt2::new(5.3, 4.25)).unwrap();
         assert!((s.u.x - 0.0425).abs() < 1e-12);
     }
-}
-
-/// Normal-probe hydrodynamic loads (physics.md §5.6, seed eqs. 14–15) with probe points clamped into the domain:
-/// for element l (centroid X_l, outward normal n_l, length l_l), X_p = clamp(X_l + h n_l),
-/// `F_l = −(p(X_p) − p_ref) n_l l_l + μ (∇u + ∇uᵀ)(X_p) n_l l_l` \[lu force per unit depth, on the body\].
-///
-/// Overwrites `out` (one force per element); returns the total. `p_ref` does not change the net force of a closed
-/// chain (Σ n_l l_l = 0).
-///
-/// # Errors
-/// [`CasesError::Physics`] from sampling; [`CasesError::Output`] never.
-pub fn probe_loads_clamped<K: Kernel>(
-    kernel: &K,
-    grid: &GridView<'_>,
-    elements: &[ibm_mls::Element],
-    distance: f64,
-    mu: f64,
-    p_ref: f64,
-    out: &mut [ibm_mls::Vec2],
-) -> Result<ibm_mls::Vec2, CasesError> {
-    debug_assert_eq!(elements.len(), out.len());
-    let mut total = ibm_mls::Vec2::zeros();
-    for (l, (e, o)) in elements.iter().zip(out.iter_mut()).enumerate() {
-        let s = sample_clamped(kernel, grid, l, e.centroid + e.normal * distance)?;
-        let strain = s.grad_u + s.grad_u.transpose();
-        let f = (-(s.pressure - p_ref) * e.normal + mu * (strain * e.normal)) * e.length;
-        *o = f;
-        total += f;
-    }
-    Ok(total)
 }
