@@ -202,7 +202,8 @@ pub struct CellConfig {
     pub phys_center: [f64; 2],
     /// Capillary number `Ca = ρ ν u_max / k_s` \[–\]; seed 10⁻³, accepted (0, 1].
     pub ca: f64,
-    /// Bending over stretching modulus `k_b/(k_s D²)` \[–\]; seed 0 (no bending).
+    /// Bending constant of the study's law (physics.md §6.1, `k_b` a force) over `k_s Δx` \[–\]; seed 0 (no
+    /// bending). Note: this ratio is per lattice spacing, so it does not stay fixed when `n_h` changes.
     pub bending_ratio: f64,
     /// Area-penalty coefficient `k_a` \[–\] (physics.md §6.1); seed 1.
     pub area_penalty: f64,
@@ -273,8 +274,8 @@ pub struct ParticleConfig {
     pub density_ratio: f64,
     /// Capillary number of a soft particle \[–\]; seed 10⁻³ (ignored unless `mechanics = "soft"`).
     pub ca: f64,
-    /// Bending over stretching modulus `k_b/(k_s b²)` of a soft particle \[–\]; default 0.01 \[assumption,
-    /// physics.md §10.5\].
+    /// Bending constant of the study's law (`k_b` a force) over `k_s Δx` of a soft particle \[–\]; default 0.01
+    /// \[assumption, physics.md §10.5\].
     pub bending_ratio: f64,
     /// Area-penalty coefficient `k_a` of a soft particle \[–\]; default 1.
     pub area_penalty: f64,

@@ -178,7 +178,7 @@ pub fn stability_numbers(
             field: "cell.ca",
             value: k_edge / est.vertex_mass(c.density_ratio),
             limit: MEMBRANE_STABILITY_LIMIT,
-            reason: "explicit vertex update (membrane crate's S, spring bound only); sub-stepped automatically",
+            reason: "membrane crate's S of the seed coupling (spring bound; sub-stepped); not used by the default explicit coupling",
             remedy: "lower lattice.simulated_re (or u_max_lattice), raise cell.ca, or coarsen cell.marker_spacing",
             enforced: false,
         });
@@ -192,7 +192,7 @@ pub fn stability_numbers(
                 field: "particle.ca",
                 value: ks / est.ds / m_v,
                 limit: MEMBRANE_STABILITY_LIMIT,
-                reason: "explicit vertex update (membrane crate's S, spring bound only); sub-stepped automatically",
+                reason: "membrane crate's S of the seed coupling (spring bound; sub-stepped); not used by the default explicit coupling",
                 remedy: "lower lattice.simulated_re, raise particle.ca, or raise lattice.n_h",
                 enforced: false,
             });
@@ -417,12 +417,12 @@ impl ParameterTable {
                 "seed",
             ));
             rows.push(row(
-                "cell bending modulus",
+                "cell bending constant (study's law, a force)",
                 "k_b",
-                Some(c.bending_ratio * conv.stiffness_to_physical(ks) * c.phys_diameter.powi(2)),
-                "N·m",
-                Some(c.bending_ratio * ks * conv.length_to_lattice(c.phys_diameter).powi(2)),
-                Some(("k_b/(k_s D²)", c.bending_ratio)),
+                Some(conv.force_to_physical(c.bending_ratio * ks)),
+                "N",
+                Some(c.bending_ratio * ks),
+                Some(("k_b/(k_s Δx)", c.bending_ratio)),
                 "seed",
             ));
             rows.push(row(
@@ -520,12 +520,12 @@ impl ParameterTable {
                     "seed",
                 ));
                 rows.push(row(
-                    "particle bending modulus",
+                    "particle bending constant (study's law, a force)",
                     "k_b,P",
-                    Some(p.bending_ratio * conv.stiffness_to_physical(ks) * p.phys_base.powi(2)),
-                    "N·m",
-                    Some(p.bending_ratio * ks * conv.length_to_lattice(p.phys_base).powi(2)),
-                    Some(("k_b/(k_s b²)", p.bending_ratio)),
+                    Some(conv.force_to_physical(p.bending_ratio * ks)),
+                    "N",
+                    Some(p.bending_ratio * ks),
+                    Some(("k_b/(k_s Δx)", p.bending_ratio)),
                     "assumption",
                 ));
                 rows.push(row(

@@ -1,0 +1,105 @@
+//! Sweeps run cases in parallel and skip finished ones on rerun; bullet cells are pre-relaxed once and cached.
+
+use capillary_cases::config::CellShape;
+use capillary_cases::run::{CaseOutcome, RunOptions, prerelaxed_shape, run_case, run_sweep};
+use capillary_cases::sweep::SweepConfig;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("capillary-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn sweep_runs_cases_in_parallel_and_skips_finished_ones() {
+    let sweep = SweepConfig::from_toml_str(
+        r#"
+name = "tiny"
+[[group]]
+base = "channel_poiseuille"
+[[group.axis]]
+field = "lattice.n_h"
+values = [16, 20]
+[[group.axis]]
+field = "run.t_end"
+values = [0.01]
+[[group.axis]]
+field = "run.sample_every"
+values = [0.005]
+"#,
+        "tiny",
+    )
+    .unwrap();
+    let cases = sweep.expand(None).unwrap();
+    assert_eq!(cases.len(), 2);
+    let root = tmp("tiny");
+    let done = AtomicUsize::new(0);
+    let res = run_sweep(&cases, &root, 2, &|_, o| {
+        if matches!(o, CaseOutcome::Done(_)) {
+            done.fetch_add(1, Ordering::Relaxed);
+        }
+    });
+    assert_eq!(done.load(Ordering::Relaxed), 2, "{res:?}");
+    for c in &cases {
+        assert!(
+            root.join(&c.name).join("summary.json").is_file(),
+            "{} finished",
+            c.name
+        );
+    }
+    // rerun: both skipped
+    let res = run_sweep(&cases, &root, 2, &|_, _| {});
+    assert!(
+        res.iter()
+            .all(|(_, o)| matches!(o, CaseOutcome::Skipped(_))),
+        "{res:?}"
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn bullet_cell_is_prerelaxed_once_and_cached() {
+    let mut cfg = capillary_cases::scenes::find("cell_alone")
+        .unwrap()
+        .config()
+        .unwrap();
+    cfg.lattice.n_h = 20;
+    cfg.run.t_end = 0.01;
+    cfg.run.sample_every = 0.005;
+    {
+        let c = cfg.cell.as_mut().unwrap();
+        c.shape = CellShape::Bullet;
+        c.phys_diameter = 6.0e-6;
+        c.relax_time = 0.02;
+    }
+    let cache = tmp("cache");
+    let first = prerelaxed_shape(&cfg, &cache, &mut |_| {})
+        .unwrap()
+        .unwrap();
+    let files: Vec<_> = std::fs::read_dir(&cache).unwrap().collect();
+    assert_eq!(files.len(), 1, "one cached shape");
+    let mut hit = false;
+    let second = prerelaxed_shape(&cfg, &cache, &mut |e| {
+        if let capillary_cases::run::RunEvent::Message(m) = e {
+            hit |= m.contains("from cache");
+        }
+    })
+    .unwrap()
+    .unwrap();
+    assert!(hit, "second call reads the cache");
+    assert_eq!(first, second);
+    // the relaxed shape is centred on its centroid and still a closed chain of the same size
+    let c = capillary_cases::observables::centroid(&first);
+    assert!(c.coords.norm() < 1e-9, "centred: {c}");
+    let out = tmp("bullet_run");
+    let opts = RunOptions {
+        out_dir: out.clone(),
+        cache_dir: Some(cache.clone()),
+        ..RunOptions::default()
+    };
+    let s = run_case(&cfg, &opts, &mut |_| {}).unwrap();
+    assert!(s.delta_p_max.unwrap().is_finite());
+    let _ = std::fs::remove_dir_all(&cache);
+    let _ = std::fs::remove_dir_all(&out);
+}
