@@ -254,6 +254,17 @@ pub enum ParticleMechanics {
     Soft,
 }
 
+/// Bending law of a soft particle (physics.md §6.1, §10.5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BendingLaw {
+    /// The study's law, `k_b` a force (not an energy gradient).
+    #[default]
+    Seed,
+    /// Exact gradient of `E = ½ k_b Σ (θ − θ₀)²`, `k_b` an energy (`membrane::ExactBending`).
+    Exact,
+}
+
 /// Drug-carrier particle on the lower wall (physics.md §1.1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -277,6 +288,8 @@ pub struct ParticleConfig {
     /// Bending constant of the study's law (`k_b` a force) over `k_s Δx` of a soft particle \[–\]; default 0.01
     /// \[assumption, physics.md §10.5\].
     pub bending_ratio: f64,
+    /// Bending law of a soft particle; default the study's.
+    pub bending_law: BendingLaw,
     /// Area-penalty coefficient `k_a` of a soft particle \[–\]; default 1.
     pub area_penalty: f64,
     /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 0.5 \[assumption: at 1Δx the soft
@@ -296,6 +309,7 @@ impl Default for ParticleConfig {
             density_ratio: 1.1,
             ca: 1.0e-3,
             bending_ratio: 0.01,
+            bending_law: BendingLaw::Seed,
             area_penalty: 1.0,
             marker_spacing: 0.5,
         }

@@ -282,10 +282,16 @@ impl Scene {
                             .map_err(|e| phys("particle membrane", e))?;
                         }
                         if p.bending_ratio > 0.0 {
-                            m.add_model(
-                                Bending::new(p.bending_ratio * k_s)
-                                    .map_err(|e| phys("particle bending", e))?,
-                            )
+                            let k_b = p.bending_ratio * k_s;
+                            match p.bending_law {
+                                crate::config::BendingLaw::Seed => m.add_model(
+                                    Bending::new(k_b).map_err(|e| phys("particle bending", e))?,
+                                ),
+                                crate::config::BendingLaw::Exact => m.add_model(
+                                    membrane::ExactBending::new(k_b)
+                                        .map_err(|e| phys("particle bending", e))?,
+                                ),
+                            }
                             .map_err(|e| phys("particle membrane", e))?;
                         }
                         Particle::Soft(Box::new(MembraneBody::new(

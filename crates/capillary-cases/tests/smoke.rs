@@ -51,3 +51,28 @@ fn every_registered_scene_runs_50_steps_with_finite_fields() {
         );
     }
 }
+
+#[test]
+fn soft_particle_with_exact_bending_builds_and_steps() {
+    let text = capillary_cases::scenes::find("particle_alone")
+        .unwrap()
+        .toml
+        .replace(
+            "mechanics = \"soft\"",
+            "mechanics = \"soft\"\nbending_law = \"exact\"\nbending_ratio = 0.1",
+        );
+    let mut cfg = capillary_cases::config::SceneConfig::from_toml_str(&text, "t").unwrap();
+    assert_eq!(
+        cfg.particle.as_ref().unwrap().bending_law,
+        capillary_cases::config::BendingLaw::Exact
+    );
+    cfg.lattice.n_h = 24;
+    let mut s = Scene::build(&cfg, &BuildOptions::default()).unwrap();
+    for _ in 0..20 {
+        s.step().unwrap();
+    }
+    assert!(
+        s.sample().n_l.unwrap() > 0.0,
+        "bonds hold at the start (physics.md §1.3.6)"
+    );
+}
