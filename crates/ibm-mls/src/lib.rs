@@ -27,9 +27,17 @@
 //! The grid crosses the crate boundary as borrowed views ([`GridView`], [`GridForceMut`]); bodies as the
 //! [`LagrangianBody`] trait, which this crate owns. No dependency on any other crate of the workspace.
 //!
+//! ## Validation (measured; see VALIDATION.md in the crate directory)
+//! Property tests: partition of unity, linear reproduction, derivative identities, exact linear fields and
+//! gradients (MLS everywhere, walls included), adjointness and force/torque conservation of spreading. A direct-forced
+//! cylinder: one plain pass leaves ≈ ½ of the slip, 10 multi-direct iterations ≤ 1.2 × 10⁻², ε spreading removes a
+//! uniform slip exactly. Probe loads exact for linear pressure, 0.2 % for a potential vortex's viscous torque.
+//! Schäfer–Turek 2D-1 with lbm-core: at N_D = 40 the probe C_D is 4.8 % low and the reaction C_D 5.4 % high,
+//! both converging at about first order in Δx/D; the 2 % target is not reached at N_D ≤ 40.
+//!
 //! ## Features
 //! - `serde`: `Serialize`/`Deserialize` on parameters and small value types (forwards `nalgebra/serde-serialize`).
-//! - `parallel`: reserved (rayon); marker loops are serial in this version.
+//! - `parallel`: reserved (declares the optional rayon dependency); marker loops are serial in this version.
 //!
 //! ## Example
 //! ```
