@@ -13,7 +13,9 @@ use crate::{IbmError, Pt2, Vec2};
 pub enum MarkerForcing<'a> {
     /// Explicit IBM: the body gives its marker force densities F_l [lu force per unit volume, i.e. force per unit
     /// length of boundary per Δx of shell thickness] acting **on the fluid** (e.g. membrane elastic forces, already
-    /// signed as the force the membrane exerts on the fluid). They are spread as they are.
+    /// signed as the force the membrane exerts on the fluid). They are spread as they are, f_k += (ds_l/Δx) φ_k F_l,
+    /// so an element force f_l \[lu force per unit depth, integrated over the element\] is passed as
+    /// F_l = f_l/(ds_l Δx).
     Force(&'a [Vec2]),
     /// Direct forcing: the body gives the desired marker velocities U^d_l \[lu\] (rigid or fixed bodies); the IBM
     /// computes the force that imposes them.
