@@ -49,15 +49,21 @@ fn find(parent: &mut [usize], mut a: usize) -> usize {
 
 impl EpsilonSolver {
     /// Solves B c = 1 for the given stencils; writes c into `coeff` (length = number of stencils).
+    /// Only markers with `mask[l]` (all if `None`) take part; the others keep their `coeff`.
     pub(crate) fn solve(
         &mut self,
         stencils: &[Stencil],
+        mask: Option<&[bool]>,
         coeff: &mut [f64],
     ) -> Result<(), IbmError> {
         let n = stencils.len();
         debug_assert_eq!(coeff.len(), n);
+        let take = |l: usize| mask.is_none_or(|m| m[l]);
         self.triples.clear();
         for (l, s) in stencils.iter().enumerate() {
+            if !take(l) {
+                continue;
+            }
             for (node, phi) in s.iter() {
                 self.triples.push((node as u32, l as u32, phi));
             }
@@ -86,16 +92,17 @@ impl EpsilonSolver {
         }
         // Group markers by root.
         self.order.clear();
-        self.order.extend(0..n);
+        self.order.extend((0..n).filter(|&l| take(l)));
         let parent = &self.parent;
         self.order.sort_unstable_by_key(|&l| (parent[l], l));
         self.local.clear();
         self.local.resize(n, 0);
+        let m = self.order.len();
         let mut g0 = 0;
-        while g0 < n {
+        while g0 < m {
             let root = self.parent[self.order[g0]];
             let mut g1 = g0 + 1;
-            while g1 < n && self.parent[self.order[g1]] == root {
+            while g1 < m && self.parent[self.order[g1]] == root {
                 g1 += 1;
             }
             self.solve_group(g0, g1, coeff)?;
@@ -214,7 +221,7 @@ mod tests {
         let v = circle_vertices(Pt2::new(30.3, 23.7), 8.0, 40, 0.1);
         let (st, b) = gram(k, &v, &shape);
         let mut c = vec![0.0; v.len()];
-        EpsilonSolver::default().solve(&st, &mut c).unwrap();
+        EpsilonSolver::default().solve(&st, None, &mut c).unwrap();
         let bc = &b * nalgebra::DVector::from_vec(c.clone());
         for (l, r) in bc.iter().enumerate() {
             assert!((r - 1.0).abs() < 1e-9, "{}: (B c)_{l} = {r} != 1", K::NAME);

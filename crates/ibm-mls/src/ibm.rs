@@ -16,7 +16,9 @@ pub enum Spreading {
     Plain,
     /// Pinelli (2010) / Favier, Revell & Pinelli (2014): c_l = ε_l ds_l/Δx with ε from the marker system
     /// (module `epsilon`, solved with faer). Re-solved at [`Ibm::rebuild`] only when marker positions or lengths
-    /// changed (so a fixed body pays once); the first solve for a new marker count allocates.
+    /// changed (so a fixed body pays once); the first solve for a new marker count allocates. Applies to
+    /// velocity-prescribing (direct-forcing) markers only: in [`Ibm::couple`] force-prescribing markers are left out
+    /// of the ε system and always spread with c_l = ds_l/Δx, so their total force is conserved.
     Epsilon,
 }
 
@@ -132,6 +134,7 @@ pub struct Ibm<K: Kernel> {
     eps_positions: Vec<Pt2>,
     eps_ds: Vec<f64>,
     eps_coeff: Vec<f64>,
+    eps_mask: Vec<bool>,
     eps_valid: bool,
     velocity_marker: Vec<bool>,
     desired: Vec<Vec2>,
@@ -158,6 +161,7 @@ impl<K: Kernel> Ibm<K> {
             eps_positions: Vec::new(),
             eps_ds: Vec::new(),
             eps_coeff: Vec::new(),
+            eps_mask: Vec::new(),
             eps_valid: false,
             velocity_marker: Vec::new(),
             desired: Vec::new(),
@@ -237,6 +241,8 @@ impl<K: Kernel> Ibm<K> {
         self.positions.extend_from_slice(positions);
         self.ds.clear();
         self.ds.extend_from_slice(ds);
+        self.velocity_marker.clear();
+        self.velocity_marker.resize(positions.len(), true);
         self.rebuild_cached(shape)
     }
 
@@ -256,13 +262,17 @@ impl<K: Kernel> Ibm<K> {
         self.coeff.clear();
         self.coeff.extend_from_slice(&self.ds);
         if self.config.spreading == Spreading::Epsilon {
-            let same =
-                self.eps_valid && self.eps_positions == self.positions && self.eps_ds == self.ds;
+            let same = self.eps_valid
+                && self.eps_positions == self.positions
+                && self.eps_ds == self.ds
+                && self.eps_mask == self.velocity_marker;
             if same {
                 self.coeff.copy_from_slice(&self.eps_coeff);
             } else {
                 self.eps_valid = false;
-                self.eps.solve(&self.stencils, &mut self.coeff)?;
+                self.eps
+                    .solve(&self.stencils, Some(&self.velocity_marker), &mut self.coeff)?;
+                self.eps_mask.clone_from(&self.velocity_marker);
                 self.eps_positions.clone_from(&self.positions);
                 self.eps_ds.clone_from(&self.ds);
                 self.eps_coeff.clone_from(&self.coeff);
@@ -344,6 +354,9 @@ impl<K: Kernel> Ibm<K> {
     /// Adds to `force`. The marker forces (on the fluid) and the post-force velocities are kept
     /// ([`Ibm::marker_forces`], [`Ibm::marker_velocities`]); the force on the body is their opposite
     /// ([`Ibm::reactions_into`]). See [`DirectForcingScheme`] for which `grid.u` to pass.
+    ///
+    /// Treats every cached marker as velocity-prescribing: call it after [`Ibm::rebuild`] (not after
+    /// [`Ibm::couple`], whose ε coefficients may leave force markers out).
     pub fn direct_forcing(
         &mut self,
         desired: &[Vec2],

@@ -1,5 +1,5 @@
 //! The body-level pass `Ibm::couple` with mixed bodies, and the two direct-forcing schemes:
-//! - force-prescribing bodies are spread as given (Σ_k Δf_k = Σ_l c_l F_l);
+//! - force-prescribing bodies are spread as given, with c_l = ds_l also under ε spreading (Σ_k Δf_k = Σ_l ds_l F_l);
 //! - every body receives the post-force velocity U_l = I[u + Δf/(γρ)], Δf the force this call added
 //!   (checked against an independent evaluation from the field before and after);
 //! - velocity bodies receive the reaction −c_l F_l, whose sum is minus the direct-forcing force on the fluid;
@@ -39,14 +39,20 @@ fn membrane() -> MarkerSet {
 }
 
 fn rigid() -> MarkerSet {
-    let v = circle_vertices(Pt2::new(33.7, 19.1), 6.0, 34, 0.2);
+    let v = circle_vertices(Pt2::new(33.7, 19.1), 6.0, 28, 0.2); // markers 1.35 Δx apart
     let mut r = MarkerSet::fixed_from_chain(&v).unwrap();
-    r.prescribed = vec![Vec2::new(0.01, -0.005); 34]; // translating rigid body
+    r.prescribed = vec![Vec2::new(0.01, -0.005); 28]; // translating rigid body
     r
 }
 
 #[test]
 fn couple_spreads_force_bodies_forces_velocity_bodies_and_reports_post_force_velocities() {
+    for spreading in [Spreading::Plain, Spreading::Epsilon] {
+        mixed_bodies(spreading);
+    }
+}
+
+fn mixed_bodies(spreading: Spreading) {
     let (rho, u) = fields();
     let mut force = vec![Vec2::new(1e-4, 0.0); SHAPE.len()]; // a drive already in the field
     let before = force.clone();
@@ -74,7 +80,7 @@ fn couple_spreads_force_bodies_forces_velocity_bodies_and_reports_post_force_vel
             },
         )
         .unwrap();
-    assert_eq!((rep.force_markers, rep.velocity_markers), (30, 34));
+    assert_eq!((rep.force_markers, rep.velocity_markers), (30, 28));
     let added: Vec<Vec2> = force.iter().zip(&before).map(|(a, b)| a - b).collect();
     let total_added: Vec2 = added.iter().sum();
     let membrane_total: Vec2 = m.prescribed.iter().zip(&m.ds).map(|(f, ds)| f * *ds).sum();
