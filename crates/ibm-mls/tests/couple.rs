@@ -61,6 +61,7 @@ fn mixed_bodies(spreading: Spreading) {
         MlsExponential::default(),
         IbmConfig {
             iterations: 2,
+            spreading,
             ..IbmConfig::default()
         },
     )
