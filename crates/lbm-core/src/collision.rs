@@ -5,7 +5,7 @@
 //! (viscous) moments relax at ω⁺ = 1/τ, giving the kinematic viscosity ν = c_s²(τ − ½) = (τ − ½)/3.
 
 use crate::LbmError;
-use crate::d2q9::{Q, equilibrium};
+use crate::d2q9::{PAIRS, Q, equilibrium_parts};
 
 /// Largest relaxation time accepted by [`Bgk::new`] and [`Trt::new`].
 ///
@@ -75,10 +75,12 @@ impl Collision for Bgk {
     const NAME: &'static str = "BGK";
     #[inline(always)]
     fn collide(&self, f: &mut [f64; Q], rho: f64, ux: f64, uy: f64) {
-        let mut feq = [0.0; Q];
-        equilibrium(rho, ux, uy, &mut feq);
-        for i in 0..Q {
-            f[i] -= self.omega * (f[i] - feq[i]);
+        let (even, odd) = equilibrium_parts(rho, ux, uy);
+        let w = self.omega;
+        f[0] = w.mul_add(even[0] - f[0], f[0]);
+        for (k, &(a, b)) in PAIRS.iter().enumerate() {
+            f[a] = w.mul_add(even[k + 1] + odd[k] - f[a], f[a]);
+            f[b] = w.mul_add(even[k + 1] - odd[k] - f[b], f[b]);
         }
     }
     #[inline(always)]
@@ -139,17 +141,17 @@ impl Collision for Trt {
     const NAME: &'static str = "TRT";
     #[inline(always)]
     fn collide(&self, f: &mut [f64; Q], rho: f64, ux: f64, uy: f64) {
-        let mut feq = [0.0; Q];
-        equilibrium(rho, ux, uy, &mut feq);
+        let (even, odd) = equilibrium_parts(rho, ux, uy);
         let (wp, wm) = (self.omega_plus, self.omega_minus);
-        f[0] -= wp * (f[0] - feq[0]);
-        for (a, b) in [(1, 3), (2, 4), (5, 7), (6, 8)] {
-            let da = f[a] - feq[a];
-            let db = f[b] - feq[b];
-            let plus = 0.5 * (da + db);
-            let minus = 0.5 * (da - db);
-            f[a] -= wp * plus + wm * minus;
-            f[b] -= wp * plus - wm * minus;
+        f[0] = wp.mul_add(even[0] - f[0], f[0]);
+        for (k, &(a, b)) in PAIRS.iter().enumerate() {
+            // Symmetric and antisymmetric non-equilibrium parts of the pair.
+            let plus = 0.5 * (f[a] + f[b]) - even[k + 1];
+            let minus = 0.5 * (f[a] - f[b]) - odd[k];
+            let d_plus = wp * plus;
+            let d_minus = wm * minus;
+            f[a] -= d_plus + d_minus;
+            f[b] -= d_plus - d_minus;
         }
     }
     #[inline(always)]

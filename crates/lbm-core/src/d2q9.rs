@@ -48,13 +48,36 @@ pub const CS2: f64 = 1.0 / 3.0;
 
 /// Second-order equilibrium f_i^eq = w_i ρ [1 + e_i·u/c_s² + (e_i·u)²/(2c_s⁴) − u²/(2c_s²)]
 /// (physics.md §3.2), written into `out`.
+///
+/// Computed by opposite pairs: for a pair (i, ī) the even part w_i ρ (1 + 4.5(e_i·u)² − 1.5u²) is
+/// shared and the odd part ±3 w_i ρ e_i·u changes sign, which halves the work of the cell loop.
 #[inline(always)]
 pub fn equilibrium(rho: f64, ux: f64, uy: f64, out: &mut [f64; Q]) {
-    let usq = 1.5 * (ux * ux + uy * uy);
-    for i in 0..Q {
-        let eu = C[i][0] as f64 * ux + C[i][1] as f64 * uy;
-        out[i] = W[i] * rho * (1.0 + 3.0 * eu + 4.5 * eu * eu - usq);
+    let (even, odd) = equilibrium_parts(rho, ux, uy);
+    out[0] = even[0];
+    for (k, (a, b)) in PAIRS.iter().enumerate() {
+        out[*a] = even[k + 1] + odd[k];
+        out[*b] = even[k + 1] - odd[k];
     }
+}
+
+/// The opposite pairs (i, ī) with i ∈ {1, 2, 5, 6}, in the order used by [`equilibrium_parts`].
+pub const PAIRS: [(usize, usize); 4] = [(1, 3), (2, 4), (5, 7), (6, 8)];
+
+/// Even and odd parts of the equilibrium by pair: `even[0]` is f_0^eq, `even[k + 1]` the common
+/// even part of pair `PAIRS[k]`, `odd[k]` the odd part of its first member (the second gets −odd).
+#[inline(always)]
+pub fn equilibrium_parts(rho: f64, ux: f64, uy: f64) -> ([f64; 5], [f64; 4]) {
+    let base = 1.0 - 1.5 * (ux * ux + uy * uy);
+    let eu = [ux, uy, ux + uy, uy - ux];
+    let wr = [rho / 9.0, rho / 9.0, rho / 36.0, rho / 36.0];
+    let mut even = [W[0] * rho * base, 0.0, 0.0, 0.0, 0.0];
+    let mut odd = [0.0; 4];
+    for k in 0..4 {
+        even[k + 1] = wr[k] * (4.5 * eu[k]).mul_add(eu[k], base);
+        odd[k] = 3.0 * wr[k] * eu[k];
+    }
+    (even, odd)
 }
 
 #[cfg(test)]
@@ -87,6 +110,24 @@ mod tests {
             };
             assert!((C[i][0] as f64 - n * ang.cos()).abs() < 1e-12, "e_{i} x");
             assert!((C[i][1] as f64 - n * ang.sin()).abs() < 1e-12, "e_{i} y");
+        }
+    }
+
+    #[test]
+    fn pair_equilibrium_matches_the_textbook_formula() {
+        let (rho, ux, uy) = (1.03, 0.041, -0.027);
+        let mut f = [0.0; Q];
+        equilibrium(rho, ux, uy, &mut f);
+        let usq = ux * ux + uy * uy;
+        for i in 0..Q {
+            let eu = C[i][0] as f64 * ux + C[i][1] as f64 * uy;
+            let want =
+                W[i] * rho * (1.0 + eu / CS2 + eu * eu / (2.0 * CS2 * CS2) - usq / (2.0 * CS2));
+            assert!(
+                (f[i] - want).abs() < 1e-16,
+                "f_eq[{i}] = {} vs {want}",
+                f[i]
+            );
         }
     }
 

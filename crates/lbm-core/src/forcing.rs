@@ -1,7 +1,7 @@
 //! Body-force schemes: Guo forcing and the force-free path.
 
 use crate::collision::Rates;
-use crate::d2q9::{C, Q, W};
+use crate::d2q9::{PAIRS, Q, W};
 
 /// A body-force scheme: how a force density F enters the velocity and the populations.
 ///
@@ -51,14 +51,50 @@ impl Forcing for Guo {
     const VELOCITY_SHIFT: f64 = 0.5;
     #[inline(always)]
     fn source(ux: f64, uy: f64, fx: f64, fy: f64, rates: Rates, out: &mut [f64; Q]) {
-        let odd = 1.0 - 0.5 * rates.odd;
+        let odd = 3.0 * (1.0 - 0.5 * rates.odd);
         let even = 1.0 - 0.5 * rates.even;
-        let uf = ux * fx + uy * fy;
+        let uf3 = 3.0 * (ux * fx + uy * fy);
+        out[0] = W[0] * even * (-uf3);
+        // Pairs (1,3), (2,4), (5,7), (6,8): e·u and e·F of the first member.
+        let eu = [ux, uy, ux + uy, uy - ux];
+        let ef = [fx, fy, fx + fy, fy - fx];
+        let w = [W[1], W[2], W[5], W[6]];
+        for (k, &(a, b)) in PAIRS.iter().enumerate() {
+            let s_even = w[k] * even * (9.0 * eu[k]).mul_add(ef[k], -uf3);
+            let s_odd = w[k] * odd * ef[k];
+            out[a] = s_even + s_odd;
+            out[b] = s_even - s_odd;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::d2q9::C;
+
+    #[test]
+    fn pair_form_matches_the_hermite_formula() {
+        let (ux, uy, fx, fy) = (0.03, -0.02, 1e-3, 2e-3);
+        let rates = Rates {
+            even: 1.0 / 0.8,
+            odd: 1.0 / 1.3,
+        };
+        let mut s = [0.0; Q];
+        Guo::source(ux, uy, fx, fy, rates, &mut s);
         for i in 0..Q {
             let (ex, ey) = (C[i][0] as f64, C[i][1] as f64);
             let ef = ex * fx + ey * fy;
             let eu = ex * ux + ey * uy;
-            out[i] = W[i] * (odd * 3.0 * ef + even * (9.0 * eu * ef - 3.0 * uf));
+            let uf = ux * fx + uy * fy;
+            let want = W[i]
+                * ((1.0 - 0.5 * rates.odd) * 3.0 * ef
+                    + (1.0 - 0.5 * rates.even) * (9.0 * eu * ef - 3.0 * uf));
+            assert!(
+                (s[i] - want).abs() < 1e-18,
+                "source[{i}] = {} vs {want}",
+                s[i]
+            );
         }
     }
 }
