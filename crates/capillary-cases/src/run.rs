@@ -294,6 +294,7 @@ pub fn run_case(
         }
     }
     let started = Instant::now();
+    let first_step = scene.steps();
     let stop = opts
         .max_steps
         .map_or(total, |m| (scene.steps() + m).min(total));
@@ -336,7 +337,7 @@ pub fn run_case(
         let tot: f64 = p.iter().map(|x| x.1).sum::<f64>().max(1e-12);
         let mut msg = format!(
             "profile over {} steps ({:.2} s in Scene::step):",
-            scene.steps(),
+            scene.steps() - first_step,
             tot
         );
         for (name, secs) in p {
@@ -348,7 +349,7 @@ pub fn run_case(
         let nodes = scene.fluid.lattice().len() as f64;
         msg.push_str(&format!(
             "\n  fluid throughput {:.1} MLUPS",
-            nodes * scene.steps() as f64 / p[4].1.max(1e-12) / 1e6
+            nodes * (scene.steps() - first_step) as f64 / p[4].1.max(1e-12) / 1e6
         ));
         events(RunEvent::Message(msg));
     }
