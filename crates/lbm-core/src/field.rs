@@ -1,7 +1,11 @@
 //! Population storage: structure of arrays with one ghost layer, streamed in place (AA pattern).
 //!
-//! Nine arrays `data[q]`, one per direction, each of `(nx + 2) · (ny + 2)` values: the lattice
-//! plus one ghost layer on every side, row-major with x fastest. Streaming is done in place with
+//! Nine arrays, one per direction, each of `stride · (ny + 2)` values: the lattice plus one ghost
+//! layer on every side, row-major with x fastest; node i = 0 sits at storage column [`X0`] = 8 so
+//! that rows start on a 64-byte cache line, and the row stride `nx + 9` is rounded up to a multiple
+//! of 8. The nine arrays share one allocation and are staggered by
+//! 448 bytes modulo 4 KiB, so that the nine read and nine write streams of the cell loop do not
+//! alias in the L1 cache (measured: see docs/performance.md). Streaming is done in place with
 //! the AA pattern (Bailey et al. 2009, *Accelerating lattice Boltzmann fluid flow simulations
 //! using graphics processors*, ICPP): an even step reads and writes each node's own slots
 //! (writing f*_i into the slot of ī), an odd step reads from and writes to the neighbours. Each
@@ -21,13 +25,24 @@
 use crate::Lattice;
 use crate::d2q9::{C, OPPOSITE, Q};
 
+/// Storage column of lattice node `i = 0` (the west ghost is at `X0 − 1`): a multiple of 8 so that
+/// rows of f64 start on 64-byte boundaries.
+pub const X0: usize = 8;
+
 /// Nine population arrays with a ghost layer and the AA-pattern parity.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PdfField {
     nx: usize,
     ny: usize,
-    pub(crate) data: [Vec<f64>; Q],
+    stride: usize,
+    /// Values per array (`stride · (ny + 2)`).
+    len: usize,
+    /// Distance between the starts of two consecutive arrays.
+    array_stride: usize,
+    /// Start of array 0 in `data` (chosen for 64-byte alignment; any value is correct).
+    base: usize,
+    data: Vec<f64>,
     /// `true` when the next kernel call is an odd (neighbour-addressing) step.
     pub(crate) swapped: bool,
 }
@@ -35,19 +50,71 @@ pub struct PdfField {
 impl PdfField {
     /// Zero-filled storage for `lattice` in the natural state.
     pub fn new(lattice: &Lattice) -> Self {
-        let len = (lattice.nx + 2) * (lattice.ny + 2);
+        let stride = (X0 + lattice.nx + 1).div_ceil(8) * 8;
+        let len = stride * (lattice.ny + 2);
+        // Arrays start 56 doubles (448 B) apart modulo 512 doubles (4 KiB).
+        let array_stride = len.div_ceil(512) * 512 + 56;
+        let mut data = vec![0.0; array_stride * Q + 8];
+        let misalign = (data.as_ptr() as usize / std::mem::size_of::<f64>()) % 8;
+        let base = (8 - misalign) % 8;
         Self {
             nx: lattice.nx,
             ny: lattice.ny,
-            data: std::array::from_fn(|_| vec![0.0; len]),
+            stride,
+            len,
+            array_stride,
+            base,
+            data,
             swapped: false,
         }
     }
 
-    /// Row stride of the storage, `nx + 2`.
+    /// Row stride of the storage (`nx + 9` rounded up to a multiple of 8).
     #[inline]
     pub fn stride(&self) -> usize {
-        self.nx + 2
+        self.stride
+    }
+
+    /// Whether this storage has the shape of `lattice`.
+    pub fn fits(&self, lattice: &Lattice) -> bool {
+        self.nx == lattice.nx
+            && self.ny == lattice.ny
+            && self.len == self.stride * (lattice.ny + 2)
+            && self.base + self.array_stride * (Q - 1) + self.len <= self.data.len()
+    }
+
+    /// The nine arrays (ghosts included), read-only.
+    #[inline]
+    pub fn arrays(&self) -> [&[f64]; Q] {
+        std::array::from_fn(|q| {
+            let start = self.base + q * self.array_stride;
+            &self.data[start..start + self.len]
+        })
+    }
+
+    /// The nine arrays as disjoint mutable slices.
+    #[inline]
+    pub fn arrays_mut(&mut self) -> [&mut [f64]; Q] {
+        let (len, step) = (self.len, self.array_stride);
+        let mut rest = &mut self.data[self.base..];
+        let mut out: [&mut [f64]; Q] = Default::default();
+        for (q, slot) in out.iter_mut().enumerate() {
+            let (head, tail) =
+                std::mem::take(&mut rest).split_at_mut(if q + 1 < Q { step } else { len });
+            *slot = &mut head[..len];
+            rest = tail;
+        }
+        out
+    }
+
+    #[inline(always)]
+    fn at(&self, q: usize, o: usize) -> f64 {
+        self.data[self.base + q * self.array_stride + o]
+    }
+
+    #[inline(always)]
+    fn at_mut(&mut self, q: usize, o: usize) -> &mut f64 {
+        &mut self.data[self.base + q * self.array_stride + o]
     }
 
     /// Whether the next step is an odd step (populations are in the swapped layout).
@@ -60,7 +127,7 @@ impl PdfField {
     #[inline(always)]
     pub fn offset(&self, i: isize, j: isize) -> usize {
         debug_assert!(i >= -1 && i <= self.nx as isize && j >= -1 && j <= self.ny as isize);
-        ((j + 1) as usize) * self.stride() + (i + 1) as usize
+        ((j + 1) as usize) * self.stride() + (X0 as isize + i) as usize
     }
 
     #[inline(always)]
@@ -79,7 +146,7 @@ impl PdfField {
     #[inline(always)]
     pub fn get(&self, q: usize, i: usize, j: usize) -> f64 {
         let (a, o) = self.stream_slot(q, i as isize, j as isize);
-        self.data[a][o]
+        self.at(a, o)
     }
 
     /// Overwrite the post-streaming population f_q at node (i, j) (boundary conditions do this
@@ -87,7 +154,7 @@ impl PdfField {
     #[inline(always)]
     pub fn set(&mut self, q: usize, i: usize, j: usize, value: f64) {
         let (a, o) = self.stream_slot(q, i as isize, j as isize);
-        self.data[a][o] = value;
+        *self.at_mut(a, o) = value;
     }
 
     /// The post-collision population f*_q that left node (i, j) during the last step (read by
@@ -96,9 +163,9 @@ impl PdfField {
     pub fn post_collision(&self, q: usize, i: usize, j: usize) -> f64 {
         let (i, j) = (i as isize, j as isize);
         if self.swapped {
-            self.data[OPPOSITE[q]][self.offset(i, j)]
+            self.at(OPPOSITE[q], self.offset(i, j))
         } else {
-            self.data[q][self.offset(i + C[q][0] as isize, j + C[q][1] as isize)]
+            self.at(q, self.offset(i + C[q][0] as isize, j + C[q][1] as isize))
         }
     }
 
@@ -158,16 +225,32 @@ impl PdfField {
         let img = self.offset(ii, jj);
         if self.swapped {
             for q in 0..Q {
-                self.data[q][g] = self.data[q][img];
+                *self.at_mut(q, g) = self.at(q, img);
             }
         } else {
             for q in 0..Q {
                 // Written by the lattice node g − e_q during the odd step?
                 let (si, sj) = (gi - C[q][0] as isize, gj - C[q][1] as isize);
                 if (0..nx).contains(&si) && (0..ny).contains(&sj) {
-                    self.data[q][img] = self.data[q][g];
+                    *self.at_mut(q, img) = self.at(q, g);
                 }
             }
         }
+    }
+}
+
+impl PartialEq for PdfField {
+    /// Equal when the shapes, the parity and every stored population (ghosts included) agree;
+    /// the position of the arrays inside the allocation does not matter.
+    fn eq(&self, other: &Self) -> bool {
+        self.nx == other.nx
+            && self.ny == other.ny
+            && self.stride == other.stride
+            && self.swapped == other.swapped
+            && self
+                .arrays()
+                .iter()
+                .zip(other.arrays().iter())
+                .all(|(a, b)| a == b)
     }
 }

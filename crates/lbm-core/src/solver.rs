@@ -3,6 +3,7 @@
 use crate::boundary::{Boundary, BoundaryKind, Edge, EdgeSpan};
 use crate::collision::Collision;
 use crate::d2q9::{C, CS2, Q, equilibrium};
+use crate::field::X0;
 use crate::forcing::Forcing;
 use crate::kernel;
 use crate::{Lattice, LbmError, PdfField, Threads, Vec2};
@@ -309,14 +310,14 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         // Row of array k used by kernel row j is (j + 1 + dy_k), columns from (1 + dx_k).
         let off = |k: usize| -> (usize, usize) {
             if ODD {
-                ((1 + C[k][1]) as usize, (1 + C[k][0]) as usize)
+                ((1 + C[k][1]) as usize, (X0 as i32 + C[k][0]) as usize)
             } else {
-                (1, 1)
+                (1, X0)
             }
         };
         let o: [(usize, usize); Q] = std::array::from_fn(off);
         let collision = self.collision;
-        let [d0, d1, d2, d3, d4, d5, d6, d7, d8] = &mut self.pdfs.data;
+        let [d0, d1, d2, d3, d4, d5, d6, d7, d8] = self.pdfs.arrays_mut();
         let force = &self.force;
         macro_rules! call {
             ($r0:expr, $r1:expr, $r2:expr, $r3:expr, $r4:expr, $r5:expr, $r6:expr, $r7:expr, $r8:expr, $fr:expr) => {
@@ -412,14 +413,14 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     fn compute_macroscopic_impl<const SWAPPED: bool>(&mut self) {
         let nx = self.lattice.nx;
         let w = self.pdfs.stride();
-        let data = &self.pdfs.data;
+        let data = self.pdfs.arrays();
         let force = &self.force;
         let row_slices = |j: usize| -> [&[f64]; Q] {
             std::array::from_fn(|k| {
                 let (dy, dx) = if SWAPPED {
-                    ((1 + C[k][1]) as usize, (1 + C[k][0]) as usize)
+                    ((1 + C[k][1]) as usize, (X0 as i32 + C[k][0]) as usize)
                 } else {
-                    (1, 1)
+                    (1, X0)
                 };
                 let start = (j + dy) * w + dx;
                 &data[k][start..start + nx]
@@ -626,11 +627,10 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
                 state.lattice, self.lattice
             )));
         }
-        let storage = (self.lattice.nx + 2) * (self.lattice.ny + 2);
         if state.force.len() != n
             || state.rho.len() != n
             || state.u.len() != n
-            || state.pdfs.data.iter().any(|d| d.len() != storage)
+            || !state.pdfs.fits(&self.lattice)
         {
             return Err(LbmError::StateMismatch(
                 "field lengths differ from the lattice".into(),
