@@ -7,7 +7,8 @@
 //! capillary info SCENE.toml
 //! ```
 //!
-//! `run` without a file runs the embedded default scene (a circular cell over a soft adhering particle,
+//! Without a command, `capillary` does `capillary run` (so `cargo run --release` runs the default scene).
+//! `run` without a file runs the embedded default scene (a circular cell over a rigid adhering particle,
 //! h/b = 0.25) and writes to `out/<scene>/`; a registered scene name (see `capillary scenes`) is accepted in
 //! place of a file. `sweep` without a file runs the study's matrix under `out/<sweep>/<case>/`, cases in
 //! parallel, skipping finished ones. Invalid input exits with status 2 and a message naming the field, its value
@@ -30,8 +31,9 @@ use std::path::{Path, PathBuf};
     about = "Deformable cells and adhering carriers in a capillary (D2Q9 LBM + MLS IBM)"
 )]
 struct Cli {
+    /// What to do; without a command, `run` with the embedded default scene.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -44,7 +46,7 @@ enum ThreadsArg {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Run one scene (default: the embedded cell-over-soft-particle scene).
+    /// Run one scene (default: the embedded cell over a rigid adhering particle, h/b = 0.25).
     Run {
         /// Scene TOML file or registered scene name.
         scene: Option<String>,
@@ -238,7 +240,14 @@ fn cmd_info(scene: &str) -> Result<()> {
 
 fn main() {
     let cli = Cli::parse();
-    let r = match cli.command {
+    let command = cli.command.unwrap_or(Command::Run {
+        scene: None,
+        out: None,
+        resume: false,
+        profile: false,
+        threads: None,
+    });
+    let r = match command {
         Command::Run {
             scene,
             out,
