@@ -54,7 +54,7 @@ impl PdfField {
         let len = stride * (lattice.ny + 2);
         // Arrays start 56 doubles (448 B) apart modulo 512 doubles (4 KiB).
         let array_stride = len.div_ceil(512) * 512 + 56;
-        let mut data = vec![0.0; array_stride * Q + 8];
+        let data = vec![0.0; array_stride * Q + 8];
         let misalign = (data.as_ptr() as usize / std::mem::size_of::<f64>()) % 8;
         let base = (8 - misalign) % 8;
         Self {
