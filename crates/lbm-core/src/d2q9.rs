@@ -70,7 +70,9 @@ pub const PAIRS: [(usize, usize); 4] = [(1, 3), (2, 4), (5, 7), (6, 8)];
 pub fn equilibrium_parts(rho: f64, ux: f64, uy: f64) -> ([f64; 5], [f64; 4]) {
     let base = 1.0 - 1.5 * (ux * ux + uy * uy);
     let eu = [ux, uy, ux + uy, uy - ux];
-    let wr = [rho / 9.0, rho / 9.0, rho / 36.0, rho / 36.0];
+    // Multiplications by the weights, not divisions: a division costs ~10× a multiply in the cell loop.
+    let (w1, w2) = (rho * W[1], rho * W[5]);
+    let wr = [w1, w1, w2, w2];
     let mut even = [W[0] * rho * base, 0.0, 0.0, 0.0, 0.0];
     let mut odd = [0.0; 4];
     for k in 0..4 {
