@@ -290,6 +290,7 @@ pub fn run_case(
         series.push(scene.sample());
         snapshots.push((0.0, to_pairs(&scene.outlines())));
         if vtk_every.is_some() {
+            scene.refresh_fields();
             write_vtk(&scene, &out, 0, &mut pvd)?;
         }
     }
@@ -312,6 +313,7 @@ pub fn run_case(
             && (n.is_multiple_of(v) || n == total)
         {
             let index = pvd.entries.iter().filter(|e| e.1 == 0).count();
+            scene.refresh_fields();
             write_vtk(&scene, &out, index, &mut pvd)?;
         }
         if let Some(c) = ckpt_every

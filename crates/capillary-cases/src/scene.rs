@@ -380,6 +380,15 @@ impl Scene {
         })
     }
 
+    /// Make the fluid's density and velocity fields those of the current populations. Scenes with bodies do
+    /// this every step (stage 5); scenes without bodies skip it to run at lbm-core's speed, and call this before
+    /// output.
+    pub fn refresh_fields(&mut self) {
+        if self.ibm.is_none() {
+            self.fluid.compute_macroscopic();
+        }
+    }
+
     /// Steps taken.
     pub fn steps(&self) -> u64 {
         self.step
@@ -585,8 +594,11 @@ impl Scene {
         }
         // 3. clear the force field once
         self.mark(STAGES[2]);
-        self.fluid.clear_body_force();
-        self.force_clears += 1;
+        if self.ibm.is_some() {
+            // Only the IBM writes the force field; a scene without bodies never clears it (nor pays for it).
+            self.fluid.clear_body_force();
+            self.force_clears += 1;
+        }
         // 4. IBM
         self.mark(STAGES[3]);
         if let Some(ibm) = &mut self.ibm {
@@ -620,7 +632,11 @@ impl Scene {
         // 5. fluid
         self.mark(STAGES[4]);
         self.fluid.step().map_err(|e| phys("fluid", e))?;
-        self.fluid.compute_macroscopic();
+        if self.ibm.is_some() {
+            // The loads of the next step read these fields; a scene without bodies refreshes them only for
+            // output ([`Scene::refresh_fields`]), so it runs at lbm-core's own speed.
+            self.fluid.compute_macroscopic();
+        }
         self.step += 1;
         // 6. kinetics
         self.mark(STAGES[5]);
@@ -658,13 +674,15 @@ impl Scene {
                 step: self.step,
             });
         }
-        // fluid: sample the density field (the solver's own check runs every DEFAULT_CHECK_INTERVAL steps)
-        if self
-            .fluid
-            .density()
-            .iter()
-            .step_by(7)
-            .any(|r| !r.is_finite())
+        // fluid: sample the density field when it is refreshed every step (scenes with bodies); without bodies the
+        // solver's own check (every DEFAULT_CHECK_INTERVAL steps, inside `fluid.step`) stops a blow-up.
+        if self.ibm.is_some()
+            && self
+                .fluid
+                .density()
+                .iter()
+                .step_by(7)
+                .any(|r| !r.is_finite())
         {
             return Err(CasesError::NonFinite {
                 stage: "fluid",

@@ -17,6 +17,7 @@ fn every_registered_scene_runs_50_steps_with_finite_fields() {
         }
         let smp = s.sample();
         assert_eq!(smp.step, 50);
+        s.refresh_fields();
         assert!(
             s.fluid
                 .density()

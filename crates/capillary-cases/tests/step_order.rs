@@ -27,10 +27,12 @@ fn stages_run_in_the_documented_order_and_force_is_cleared_once_per_step() {
             "{}: stage order",
             e.name
         );
+        // Cleared once per step when the IBM writes it; never in a scene without bodies (no IBM is built).
+        let expected_clears = if s.ibm.is_some() { 3 } else { 0 };
         assert_eq!(
             s.force_clears() - clears0,
-            3,
-            "{}: force field cleared once per step",
+            expected_clears,
+            "{}: force field cleared once per step with IBM, never without",
             e.name
         );
         assert_eq!(
@@ -97,6 +99,7 @@ fn plain_channel_holds_the_poiseuille_profile() {
     for _ in 0..2000 {
         s.step().unwrap();
     }
+    s.refresh_fields();
     let lat = s.fluid.lattice();
     let (i, h, u_max) = (lat.nx / 2, (lat.ny - 1) as f64, s.units.u_max());
     let (mut num, mut den) = (0.0, 0.0);
