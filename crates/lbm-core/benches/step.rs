@@ -22,6 +22,7 @@ fn pool(n: usize) -> rayon::ThreadPool {
 fn solver<C: Collision, F: Forcing>(c: C, f: F, nx: usize, ny: usize) -> Solver<C, F> {
     let mut s = Solver::new(Lattice::periodic(nx, ny), c, f).expect("solver");
     s.set_check_interval(0);
+    s.set_parallel_min_nodes(0); // measure the thread choice as given
     if F::ENABLED {
         s.body_force_mut().fill(Vec2::new(1e-7, 0.0));
     }

@@ -69,7 +69,9 @@ pub use field::PdfField;
 pub use forcing::{Forcing, Guo, NoForce};
 pub use lattice::Lattice;
 pub use parallel::Threads;
-pub use solver::{DEFAULT_CHECK_INTERVAL, DEFAULT_MACH_LIMIT, Solver, SolverState};
+pub use solver::{
+    DEFAULT_CHECK_INTERVAL, DEFAULT_MACH_LIMIT, DEFAULT_PARALLEL_MIN_NODES, Solver, SolverState,
+};
 
 /// 2D vector of f64 (nalgebra), used for velocities and forces.
 pub type Vec2 = nalgebra::Vector2<f64>;

@@ -14,6 +14,10 @@ use nalgebra::Matrix2;
 /// of the usable range for the D2Q9 second-order equilibrium (Krüger et al. 2017, §7.3.2).
 pub const DEFAULT_MACH_LIMIT: f64 = 0.3;
 
+/// Default of [`Solver::set_parallel_min_nodes`]. Measured (docs/performance.md): a 600 × 60 lattice
+/// (36 000 nodes) runs faster on one thread than on two, 2000 × 1000 much faster on two.
+pub const DEFAULT_PARALLEL_MIN_NODES: usize = 100_000;
+
 /// Default number of steps between two finiteness checks (see [`Solver::set_check_interval`]).
 pub const DEFAULT_CHECK_INTERVAL: u64 = 100;
 
@@ -63,6 +67,7 @@ pub struct Solver<C: Collision, F: Forcing> {
     step: u64,
     check_interval: u64,
     mach_limit: f64,
+    parallel_min_nodes: usize,
 }
 
 impl<C: Collision, F: Forcing> std::fmt::Debug for Solver<C, F> {
@@ -118,6 +123,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             step: 0,
             check_interval: DEFAULT_CHECK_INTERVAL,
             mach_limit: DEFAULT_MACH_LIMIT,
+            parallel_min_nodes: DEFAULT_PARALLEL_MIN_NODES,
         };
         s.initialize_equilibrium(|_, _| (1.0, Vec2::zeros()))?;
         Ok(s)
@@ -132,6 +138,23 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     /// Change the thread choice.
     pub fn set_threads(&mut self, threads: Threads) {
         self.threads = threads;
+    }
+
+    /// Lattices with fewer nodes than this run their cell loops serially even with
+    /// [`Threads::Rayon`] (default [`DEFAULT_PARALLEL_MIN_NODES`]): on small lattices the
+    /// synchronisation costs more than the second thread gains. Results are bitwise identical
+    /// either way. 0 always uses the thread choice as given.
+    pub fn set_parallel_min_nodes(&mut self, nodes: usize) {
+        self.parallel_min_nodes = nodes;
+    }
+
+    /// The thread choice actually used for this lattice.
+    fn effective_threads(&self) -> Threads {
+        if self.lattice.len() < self.parallel_min_nodes {
+            Threads::Serial
+        } else {
+            self.threads
+        }
     }
 
     /// Steps between two finiteness checks in [`Solver::step`] (0 disables them). Each check reads
@@ -317,6 +340,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         };
         let o: [(usize, usize); Q] = std::array::from_fn(off);
         let collision = self.collision;
+        let threads = self.effective_threads();
         let [d0, d1, d2, d3, d4, d5, d6, d7, d8] = self.pdfs.arrays_mut();
         let force = &self.force;
         macro_rules! call {
@@ -336,7 +360,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
                 )
             };
         }
-        match self.threads {
+        match threads {
             Threads::Serial => {
                 let mut it0 = d0.chunks_mut(w).skip(o[0].0);
                 let mut it1 = d1.chunks_mut(w).skip(o[1].0);
@@ -413,6 +437,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     fn compute_macroscopic_impl<const SWAPPED: bool>(&mut self) {
         let nx = self.lattice.nx;
         let w = self.pdfs.stride();
+        let threads = self.effective_threads();
         let data = self.pdfs.arrays();
         let force = &self.force;
         let row_slices = |j: usize| -> [&[f64]; Q] {
@@ -434,7 +459,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             };
             kernel::moments_row::<F, SWAPPED>(row_slices(j), fr, rr, ur);
         };
-        match self.threads {
+        match threads {
             Threads::Serial => {
                 for (j, (rr, ur)) in self
                     .rho

@@ -8,6 +8,8 @@ fn channel(threads: Threads) -> Solver<Trt, Guo> {
     let mut s = Solver::new(lat, Trt::with_tau(0.7).unwrap(), Guo)
         .unwrap()
         .with_threads(threads);
+    // Small lattice: force the rayon path so that the parity test really compares it.
+    s.set_parallel_min_nodes(0);
     s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
         .unwrap();
     s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))
