@@ -614,19 +614,22 @@ impl Scene {
                 Some(Particle::Rigid(b, _)) => rigid_a = Some(RigidMarkers(b)),
                 None => {}
             }
-            let mut bodies: Vec<&mut dyn LagrangianBody> = Vec::with_capacity(2);
-            if let Some(a) = cell_a.as_mut() {
-                bodies.push(a);
+            // At most a cell and one particle: the body list lives on the stack (no allocation per step).
+            let particle_a: Option<&mut dyn LagrangianBody> =
+                match (soft_a.as_mut(), rigid_a.as_mut()) {
+                    (Some(a), _) => Some(a),
+                    (None, Some(a)) => Some(a),
+                    (None, None) => None,
+                };
+            let cell_dyn: Option<&mut dyn LagrangianBody> =
+                cell_a.as_mut().map(|a| a as &mut dyn LagrangianBody);
+            let rep = match (cell_dyn, particle_a) {
+                (Some(c), Some(p)) => ibm.couple(&mut [c, p], &grid, &mut fm),
+                (Some(c), None) => ibm.couple(&mut [c], &grid, &mut fm),
+                (None, Some(p)) => ibm.couple(&mut [p], &grid, &mut fm),
+                (None, None) => ibm.couple(&mut [], &grid, &mut fm),
             }
-            if let Some(a) = soft_a.as_mut() {
-                bodies.push(a);
-            }
-            if let Some(a) = rigid_a.as_mut() {
-                bodies.push(a);
-            }
-            let rep = ibm
-                .couple(&mut bodies, &grid, &mut fm)
-                .map_err(|e| phys("ibm", e))?;
+            .map_err(|e| phys("ibm", e))?;
             report.max_slip = rep.max_slip;
         }
         // 5. fluid
