@@ -116,6 +116,8 @@ pub struct LatticeConfig {
     pub u_max_lattice: Option<f64>,
     /// Upper bound on the lattice Mach number `√3 u_max,lu` \[–\]; default 0.1, accepted (0, 0.3].
     pub mach_limit: f64,
+    /// Collision operator: `bgk` (the study's, default) or `trt` (Λ = 3/16: wall position independent of τ).
+    pub collision: crate::coupling::fluid::CollisionKind,
 }
 
 impl Default for LatticeConfig {
@@ -126,6 +128,7 @@ impl Default for LatticeConfig {
             simulated_re: Some(0.1),
             u_max_lattice: None,
             mach_limit: 0.1,
+            collision: crate::coupling::fluid::CollisionKind::Bgk,
         }
     }
 }
@@ -259,9 +262,9 @@ pub enum ParticleMechanics {
 #[serde(rename_all = "snake_case")]
 pub enum BendingLaw {
     /// The study's law, `k_b` a force (not an energy gradient).
-    #[default]
     Seed,
-    /// Exact gradient of `E = ½ k_b Σ (θ − θ₀)²`, `k_b` an energy (`membrane::ExactBending`).
+    /// Exact gradient of `E = ½ k_b Σ (θ − θ₀)²`, `k_b` an energy (`membrane::ExactBending`); default.
+    #[default]
     Exact,
 }
 
@@ -285,11 +288,22 @@ pub struct ParticleConfig {
     pub density_ratio: f64,
     /// Capillary number of a soft particle \[–\]; seed 10⁻³ (ignored unless `mechanics = "soft"`).
     pub ca: f64,
-    /// Bending constant of the study's law (`k_b` a force) over `k_s Δx` of a soft particle \[–\]; default 0.01
-    /// \[assumption, physics.md §10.5\].
+    /// Bending stiffness of a soft particle over `k_s Δx` \[–\]; default 1 \[assumption, physics.md §10.5: the
+    /// study does not give it. Measured: a rectangle with only stretching and area penalty has zero-energy shape
+    /// modes and shears with the flow (its downstream corner moves with the fluid, folding by t·u_max/H ≈ 0.4);
+    /// `bending_ratio = 1` with the exact law keeps it within 0.1 % of its area and perimeter to t·u_max/H = 0.5\].
     pub bending_ratio: f64,
-    /// Bending law of a soft particle; default the study's.
+    /// Bending law of a soft particle; default `exact` (−∇ of ½k_b(θ − θ₀)², energy-consistent); `seed` is the
+    /// study's force law (not a gradient; at `bending_ratio = 1` it lets the enclosed area grow).
     pub bending_law: BendingLaw,
+    /// Smallest wall gap of a **soft** particle's base in the fluid, over `Δx` \[–\]; default 0.5, accepted
+    /// [0, 2]. The explicit immersed-boundary coupling of a membrane within ≲ 0.3Δx of the on-node wall is
+    /// unstable (measured at N_H = 30: gap 0.05Δx and 0.25Δx fold by t·u_max/H ≈ 0.3, 0.5Δx stays within 0.1 %).
+    /// When `phys_gap` is below it, the particle is lifted by `δ = min_wall_gap·Δx − phys_gap` and the bonds and the
+    /// particle–wall repulsion are measured from a virtual wall at `y = δ`, so `λ`, `y_cr` and the bond forces are
+    /// those of `phys_gap` \[assumption: the sub-grid gap is not resolved either way\]. Rigid particles are
+    /// direct-forced and sit at `phys_gap` (stable at any gap).
+    pub min_wall_gap: f64,
     /// Area-penalty coefficient `k_a` of a soft particle \[–\]; default 1.
     pub area_penalty: f64,
     /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 0.5 \[assumption: at 1Δx the soft
@@ -308,10 +322,11 @@ impl Default for ParticleConfig {
             phys_gap: 12.5e-9,
             density_ratio: 1.1,
             ca: 1.0e-3,
-            bending_ratio: 0.01,
-            bending_law: BendingLaw::Seed,
+            bending_ratio: 1.0,
+            bending_law: BendingLaw::Exact,
             area_penalty: 1.0,
             marker_spacing: 0.5,
+            min_wall_gap: 0.5,
         }
     }
 }
@@ -328,9 +343,17 @@ impl ParticleConfig {
             ParticleShape::Circle => 0.5 * self.phys_height(),
         }
     }
-    /// Centroid `(x, y)` \[m\]: `y = gap + h/2`.
+    /// Centroid `(x, y)` \[m\]: `y = gap + h/2` (before any numerical lift, [`ParticleConfig::lift`]).
     pub fn phys_center(&self) -> [f64; 2] {
         [self.phys_x, self.phys_gap + 0.5 * self.phys_height()]
+    }
+    /// Numerical lift of a soft particle's base \[m\] for a lattice spacing `dx`:
+    /// `max(0, min_wall_gap·Δx − phys_gap)`; 0 for rigid and fixed particles (see [`ParticleConfig::min_wall_gap`]).
+    pub fn lift(&self, dx: f64) -> f64 {
+        match self.mechanics {
+            ParticleMechanics::Soft => (self.min_wall_gap * dx - self.phys_gap).max(0.0),
+            ParticleMechanics::Rigid | ParticleMechanics::Fixed => 0.0,
+        }
     }
 }
 
@@ -392,21 +415,76 @@ impl Default for AdhesionConfig {
 }
 
 /// MLS kernel choice (physics.md §5.2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// Transfer kernel of the immersed boundary (`ibm.kernel`), physics.md §5.2–5.5: an accuracy/cost knob.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum WeightKind {
-    /// exp[−(r/0.3)²], support 1.5Δx (default).
-    Exponential,
-    /// Cubic spline, support 1.6Δx.
-    CubicSpline,
+pub enum KernelKind {
+    /// MLS, linear basis, exponential weight exp[−(r/0.3)²], support 1.5Δx (the study's, default).
+    #[default]
+    MlsExponential,
+    /// MLS, linear basis, cubic-spline weight, support 1.6Δx.
+    MlsCubicSpline,
+    /// Roma, Grotberg & Peskin (1999) 3-point tensor-product delta.
+    Roma3,
+    /// Peskin (2002) 4-point tensor-product delta.
+    Peskin4,
+}
+
+impl KernelKind {
+    /// Name as in the TOML.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::MlsExponential => "mls_exponential",
+            Self::MlsCubicSpline => "mls_cubic_spline",
+            Self::Roma3 => "roma3",
+            Self::Peskin4 => "peskin4",
+        }
+    }
+}
+
+/// How the hydrodynamic load on a rigid particle is measured (`ibm.load_method`), physics.md §5.6.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadMethod {
+    /// Pressure and viscous traction sampled by MLS at a probe `probe_distance` along each element's outward
+    /// normal, `F = (−p n + τ·n) l` (the study's, default).
+    #[default]
+    Probe,
+    /// The direct-forcing reaction `−c_l F_l` of the previous step's forcing at each marker (no enclosed-fluid
+    /// inertia correction: exact for a body at rest in steady flow).
+    Reaction,
+}
+
+/// Smallest particle/fluid density ratio accepted for a free rigid particle with `ibm.load_method = "reaction"`
+/// \[–\]. Measured (tests/knobs.rs, N_H = 16, 3000 steps): 2 diverges, 4 runs. The reaction omits the momentum
+/// change of the fluid enclosed by the body, so it is explicit in the added internal mass; Uhlmann (2005, J. Comput.
+/// Phys. 209:448) reports the explicit limit ≈ 1.2 with that term included.
+pub const MIN_DENSITY_RATIO_REACTION: f64 = 4.0;
+
+/// Spreading coefficient of the immersed boundary (`ibm.spreading`), physics.md §5.5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpreadingKind {
+    /// `c_l = ds_l/Δx` (default).
+    #[default]
+    Plain,
+    /// Favier/Pinelli ε-corrected coefficients, `A ε = 1` solved each step (faer).
+    Epsilon,
 }
 
 /// Immersed-boundary options (physics.md §5, §10.3–10.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct IbmConfig {
-    /// MLS weight; default exponential.
-    pub weight: WeightKind,
+    /// Transfer kernel; default `mls_exponential`.
+    pub kernel: KernelKind,
+    /// Multi-direct forcing iterations for velocity-prescribing bodies (rigid, fixed), accepted 1–50; default 1.
+    /// Each adds one interpolation and one spreading per marker and lowers the no-slip residual.
+    pub iterations: usize,
+    /// Spreading coefficient: `plain` (default) or `epsilon`.
+    pub spreading: SpreadingKind,
+    /// Hydrodynamic load on rigid particles: `probe` (default) or `reaction`.
+    pub load_method: LoadMethod,
     /// Normal-probe distance for loads over `Δx` \[–\]; seed 1.2.
     pub probe_distance: f64,
     /// Membrane coupling: `explicit_force` (default; spread forces, advect vertices) or `seed_direct_forcing`
@@ -417,7 +495,10 @@ pub struct IbmConfig {
 impl Default for IbmConfig {
     fn default() -> Self {
         Self {
-            weight: WeightKind::Exponential,
+            kernel: KernelKind::MlsExponential,
+            iterations: 1,
+            spreading: SpreadingKind::Plain,
+            load_method: LoadMethod::Probe,
             probe_distance: 1.2,
             membrane_coupling: crate::coupling::membrane::MembraneCoupling::ExplicitForce,
         }
@@ -695,6 +776,12 @@ impl SceneConfig {
             ));
         }
         check(
+            "ibm.iterations",
+            self.ibm.iterations as f64,
+            (1..=50).contains(&self.ibm.iterations),
+            "an integer in [1, 50]",
+        )?;
+        check(
             "ibm.probe_distance",
             self.ibm.probe_distance,
             self.ibm.probe_distance > 0.0 && self.ibm.probe_distance <= 5.0,
@@ -893,7 +980,7 @@ impl SceneConfig {
             "must be > 0 m: a particle touching or overlapping the wall (gap <= 0) is not allowed",
         )?;
         let ph = p.phys_height();
-        if p.phys_gap + ph >= h - dx {
+        if p.phys_gap + p.lift(dx) + ph >= h - dx {
             return Err(CasesError::range(
                 "particle.aspect_ratio",
                 p.aspect_ratio,
@@ -936,10 +1023,26 @@ impl SceneConfig {
                 p.ca > 0.0 && p.ca <= 1.0,
                 "in (0, 1] for a soft particle",
             )?;
-            if p.shape == ParticleShape::Circle && p.bending_ratio == 0.0 {
-                // allowed: a circle holds its shape by the area penalty
-            }
         }
+        if p.mechanics == ParticleMechanics::Rigid
+            && self.ibm.load_method == LoadMethod::Reaction
+            && p.density_ratio < MIN_DENSITY_RATIO_REACTION
+        {
+            return Err(CasesError::range(
+                "particle.density_ratio",
+                p.density_ratio,
+                format!(
+                    ">= {MIN_DENSITY_RATIO_REACTION} with ibm.load_method = \"reaction\" (the explicit reaction coupling of a free \
+                     body diverges for lighter bodies, measured; use load_method = \"probe\", the study's)"
+                ),
+            ));
+        }
+        check(
+            "particle.min_wall_gap",
+            p.min_wall_gap,
+            (0.0..=2.0).contains(&p.min_wall_gap),
+            "in [0, 2] lattice spacings",
+        )?;
         check(
             "particle.bending_ratio",
             p.bending_ratio,

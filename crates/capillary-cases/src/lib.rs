@@ -55,5 +55,5 @@ pub mod table;
 pub use error::CasesError;
 
 /// The default scene of `capillary run`, embedded: a circular cell over a rigid adhering particle, h/b = 0.25
-/// (the soft particle folds in this implementation; see the README).
+/// (the soft particle of the same scene, `cell_over_soft_particle`, is still experimental; see the README).
 pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/cell_over_adhering_particle.toml");

@@ -2,18 +2,22 @@
 //! optional bonds and contact, built from a validated [`SceneConfig`] by [`Scene::build`]. A scene builds only the
 //! parts it needs: no IBM in a plain channel, no kinetics for a fixed particle.
 
-use crate::config::{CellShape, ParticleMechanics, ParticleShape, SceneConfig};
+use crate::config::{
+    CellShape, LoadMethod, ParticleMechanics, ParticleShape, SceneConfig, SpreadingKind,
+};
 use crate::coupling::adhesion::AdhesionLink;
 use crate::coupling::contact::Contact;
+use crate::coupling::fluid::Fluid;
 use crate::coupling::grid::grid_shape;
+use crate::coupling::kernel::SceneKernel;
 use crate::coupling::membrane::{MembraneBody, MembraneCoupling, MembraneMarkers};
 use crate::coupling::rigid::{RigidMarkers, RigidScratch};
 use crate::error::CasesError;
 use crate::observables::{Sample, centroid};
-use ibm_mls::{GridForceMut, GridView, Ibm, IbmConfig, LagrangianBody, MlsExponential, Pt2, Vec2};
+use ibm_mls::{GridForceMut, GridView, Ibm, IbmConfig, LagrangianBody, Pt2, Spreading, Vec2};
 use lbm_core::boundary::{Edge, ZouHePressure, ZouHeVelocity, ZouHeWall};
 use lbm_core::units::UnitConverter;
-use lbm_core::{Bgk, Guo, Lattice, Solver, Threads};
+use lbm_core::{Lattice, Threads};
 use membrane::{
     AreaPenalty, Bending, IntegratorParams, Membrane, Mesh, StabilityPolicy, StiffnessConvention,
     Stretching,
@@ -80,10 +84,10 @@ pub struct Scene {
     pub config: SceneConfig,
     /// Unit converter.
     pub units: UnitConverter,
-    /// The fluid (BGK + Guo).
-    pub fluid: Solver<Bgk, Guo>,
-    /// Immersed boundary (None for a plain channel).
-    pub ibm: Option<Ibm<MlsExponential>>,
+    /// The fluid (BGK or TRT, `lattice.collision`; Guo forcing).
+    pub fluid: Fluid,
+    /// Immersed boundary (None for a plain channel), kernel from `ibm.kernel`.
+    pub ibm: Option<Ibm<SceneKernel>>,
     /// The cell, if any.
     pub cell: Option<MembraneBody>,
     /// The particle, if any.
@@ -92,7 +96,7 @@ pub struct Scene {
     pub adhesion: Option<AdhesionLink>,
     /// Contact model (None without bodies).
     pub contact: Option<Contact>,
-    kernel: MlsExponential,
+    kernel: SceneKernel,
     step: u64,
     mu: f64,
     probe_distance: f64,
@@ -134,8 +138,8 @@ impl Scene {
         let units = config.validate()?;
         let (nx, ny) = crate::table::grid_shape(config, &units);
         let lattice = Lattice::channel(nx, ny, false);
-        let bgk = Bgk::new(units.tau()).map_err(|e| phys("fluid", e))?;
-        let mut fluid = Solver::new(lattice, bgk, Guo).map_err(|e| phys("fluid", e))?;
+        let mut fluid = Fluid::new(config.lattice.collision, lattice, units.tau())
+            .map_err(|e| phys("fluid", e))?;
         if let Some(t) = opts.threads {
             fluid.set_threads(t);
         }
@@ -247,7 +251,11 @@ impl Scene {
             None => None,
             Some(p) => {
                 let c = p.phys_center();
-                let center = Pt2::new(units.length_to_lattice(c[0]), units.length_to_lattice(c[1]));
+                let lift = units.length_to_lattice(p.lift(units.dx()));
+                let center = Pt2::new(
+                    units.length_to_lattice(c[0]),
+                    units.length_to_lattice(c[1]) + lift,
+                );
                 let b = units.length_to_lattice(p.phys_base);
                 let hh = units.length_to_lattice(p.phys_height());
                 let part = match p.mechanics {
@@ -338,25 +346,37 @@ impl Scene {
                         candidates,
                         v,
                         config.run.seed,
+                        lift,
                     )?);
                 }
                 Some(part)
             }
         };
         let has_bodies = cell.is_some() || particle.is_some();
+        let kernel = SceneKernel::new(config.ibm.kernel);
         let ibm = if has_bodies {
-            Some(
-                Ibm::new(MlsExponential::default(), IbmConfig::default())
-                    .map_err(|e| phys("ibm", e))?,
-            )
+            let ibm_config = IbmConfig {
+                spreading: match config.ibm.spreading {
+                    SpreadingKind::Plain => Spreading::Plain,
+                    SpreadingKind::Epsilon => Spreading::Epsilon,
+                },
+                iterations: config.ibm.iterations,
+                ..IbmConfig::default()
+            };
+            Some(Ibm::new(kernel, ibm_config).map_err(|e| phys("ibm", e))?)
         } else {
             None
         };
+        let particle_lift = config
+            .particle
+            .as_ref()
+            .map_or(0.0, |p| units.length_to_lattice(p.lift(units.dx())));
         let contact = if has_bodies {
             Some(Contact::new(
                 &config.contact,
                 h,
                 units.length_to_lattice(config.contact.phys_particle_wall_range),
+                particle_lift,
             )?)
         } else {
             None
@@ -372,7 +392,7 @@ impl Scene {
             particle,
             adhesion,
             contact,
-            kernel: MlsExponential::default(),
+            kernel,
             step: 0,
             stage_log: None,
             force_clears: 0,
@@ -479,6 +499,7 @@ impl Scene {
                 u: self.fluid.velocity(),
             };
             let (k, d, mu) = (&self.kernel, self.probe_distance, self.mu);
+            let load_method = self.config.ibm.load_method;
             let seed = |m: &MembraneBody| m.coupling == MembraneCoupling::SeedDirectForcing;
             if let Some(c) = &mut self.cell
                 && seed(c)
@@ -489,9 +510,14 @@ impl Scene {
                 Some(Particle::Soft(m)) if seed(m) => {
                     m.accumulate_probe_loads(k, &grid, d, mu, P_REF)?;
                 }
-                Some(Particle::Rigid(b, s)) if b.kind() != BodyKind::Fixed => {
-                    s.accumulate_probe_loads(b, k, &grid, d, mu, P_REF)?;
-                }
+                Some(Particle::Rigid(b, s)) if b.kind() != BodyKind::Fixed => match load_method {
+                    LoadMethod::Probe => {
+                        s.accumulate_probe_loads(b, k, &grid, d, mu, P_REF)?;
+                    }
+                    LoadMethod::Reaction => {
+                        s.accumulate_reactions(b)?;
+                    }
+                },
                 _ => {}
             }
         }
@@ -611,7 +637,7 @@ impl Scene {
             let mut rigid_a = None;
             match &mut self.particle {
                 Some(Particle::Soft(m)) => soft_a = Some(MembraneMarkers(m)),
-                Some(Particle::Rigid(b, _)) => rigid_a = Some(RigidMarkers(b)),
+                Some(Particle::Rigid(b, s)) => rigid_a = Some(RigidMarkers(b, &mut s.reactions)),
                 None => {}
             }
             // At most a cell and one particle: the body list lives on the stack (no allocation per step).
@@ -761,6 +787,10 @@ impl Scene {
                 Some(Particle::Rigid(b, _)) => Some((**b).clone()),
                 _ => None,
             },
+            rigid_reactions: match &self.particle {
+                Some(Particle::Rigid(_, s)) => s.reactions.clone(),
+                _ => Vec::new(),
+            },
             bonds: self.adhesion.as_ref().map(|a| a.population.state().clone()),
         }
     }
@@ -797,7 +827,10 @@ impl Scene {
                 p.membrane = membrane_from_value(m)?;
                 p.refresh_markers()?;
             }
-            (Some(Particle::Rigid(b, _)), None, Some(r)) => **b = r,
+            (Some(Particle::Rigid(b, scratch)), None, Some(r)) => {
+                **b = r;
+                scratch.reactions = s.rigid_reactions;
+            }
             (None, None, None) => {}
             _ => {
                 return Err(CasesError::Inconsistent(
@@ -846,6 +879,9 @@ pub struct SceneState {
     pub soft_particle: Option<serde_json::Value>,
     /// Rigid particle.
     pub rigid_particle: Option<RigidBody2>,
+    /// Direct-forcing reactions on the rigid particle of the last step (used by `ibm.load_method = "reaction"`).
+    #[serde(default)]
+    pub rigid_reactions: Vec<Vec2>,
     /// Bond population state.
     pub bonds: Option<adhesion_kinetics::PopulationState>,
 }

@@ -333,6 +333,15 @@ impl ParameterTable {
                 "assumption",
             ),
             row(
+                "collision operator",
+                cfg.lattice.collision.name(),
+                None,
+                "",
+                None,
+                None,
+                "seed (bgk) / option",
+            ),
+            row(
                 "fluid density",
                 "ρ",
                 Some(s.phys_rho),
@@ -687,6 +696,50 @@ impl ParameterTable {
                 None,
                 "seed",
             ));
+            rows.push(row(
+                "IB transfer kernel",
+                cfg.ibm.kernel.name(),
+                None,
+                "",
+                None,
+                None,
+                "seed (mls_exponential) / option",
+            ));
+            rows.push(row(
+                "multi-direct forcing iterations",
+                "N_it",
+                None,
+                "",
+                Some(cfg.ibm.iterations as f64),
+                None,
+                "option",
+            ));
+            rows.push(row(
+                "rigid-particle load method",
+                match cfg.ibm.load_method {
+                    crate::config::LoadMethod::Probe => "probe",
+                    crate::config::LoadMethod::Reaction => "reaction",
+                },
+                None,
+                "",
+                None,
+                None,
+                "seed (probe) / option",
+            ));
+            if let Some(p) = &cfg.particle {
+                let lift = p.lift(conv.dx());
+                if lift > 0.0 {
+                    rows.push(row(
+                        "soft-particle numerical lift",
+                        "δ",
+                        Some(lift),
+                        "m",
+                        Some(lift / conv.dx()),
+                        Some(("(y_P0 + δ)/Δx", p.min_wall_gap)),
+                        "assumption (stability)",
+                    ));
+                }
+            }
             rows.push(row(
                 "load probe distance",
                 "h_probe",

@@ -63,7 +63,8 @@ impl AdhesionLink {
     /// Builds the population in lattice units: `σ_lu` from `σ̃`, `y_cr`, `λ` in Δx, rates × Δt, `k_BT` in lattice
     /// energy units (all through `conv`); ligands on `candidate_elements` with density `ρ_L` (regular pattern,
     /// site at the element centroid, physics.md §2.2/§6.4); bonds in capture range at `vertices` start closed
-    /// (physics.md §1.3.6). The kinetic step limit is lifted (`max_k_dt = f64::MAX`): a rupture rate with
+    /// (physics.md §1.3.6). The receptor substrate is the line `y = wall_y` (0, or the virtual wall of a lifted
+    /// soft particle, `particle.min_wall_gap`). The kinetic step limit is lifted (`max_k_dt = f64::MAX`): a rupture rate with
     /// `k Δt ≫ 1` breaks the bond within the step (P → 1), which is what the seed's stretched bonds do
     /// \[assumption\]; formation rates are checked by config validation instead.
     ///
@@ -75,6 +76,7 @@ impl AdhesionLink {
         candidate_elements: Vec<usize>,
         vertices: &[Pt2],
         seed: u64,
+        wall_y: f64,
     ) -> Result<Self, CasesError> {
         let sigma = conv.bond_stiffness_from_sigma_tilde(cfg.sigma_tilde)?;
         let y_cr = conv.length_to_lattice(cfg.phys_y_cr);
@@ -100,7 +102,7 @@ impl AdhesionLink {
             0.5,
         )
         .map_err(|e| phys("ligands", e))?;
-        let substrate = Substrate::bottom(0.0).map_err(|e| phys("substrate", e))?;
+        let substrate = Substrate::bottom(wall_y).map_err(|e| phys("substrate", e))?;
         let mut population = BondPopulation::new(
             KineticsMode::Kinetic(law),
             spring,

@@ -28,16 +28,24 @@ pub struct Contact {
     particle_wall: Option<RepulsionParams>,
     scratch: RepulsionScratch,
     walls: [Wall; 2],
+    particle_floor: Wall,
     /// Buffer for the forces on a rigid body's vertices.
     pub rigid_forces: Vec<Vec2>,
 }
 
 impl Contact {
-    /// Contact between bodies in a channel of width `h` lattice units (walls `y = 0`, `y = h`).
+    /// Contact between bodies in a channel of width `h` lattice units (walls `y = 0`, `y = h`); the particle–wall
+    /// repulsion acts from a floor at `y = particle_wall_y` (the virtual wall of a lifted soft particle,
+    /// `particle.min_wall_gap`; 0 otherwise).
     ///
     /// # Errors
     /// [`CasesError::Physics`] for invalid parameters.
-    pub fn new(cfg: &ContactConfig, h: f64, particle_wall_range: f64) -> Result<Self, CasesError> {
+    pub fn new(
+        cfg: &ContactConfig,
+        h: f64,
+        particle_wall_range: f64,
+        particle_wall_y: f64,
+    ) -> Result<Self, CasesError> {
         let params = RepulsionParams {
             strength: cfg.repulsion_strength.max(f64::MIN_POSITIVE),
             dx: 1.0,
@@ -53,11 +61,14 @@ impl Contact {
             Wall::new(Pt2::new(0.0, 0.0), Vec2::new(0.0, 1.0)).map_err(phys)?,
             Wall::new(Pt2::new(0.0, h), Vec2::new(0.0, -1.0)).map_err(phys)?,
         ];
+        let particle_floor =
+            Wall::new(Pt2::new(0.0, particle_wall_y), Vec2::new(0.0, 1.0)).map_err(phys)?;
         Ok(Self {
             params,
             particle_wall,
             scratch: RepulsionScratch::new(),
             walls,
+            particle_floor,
             rigid_forces: Vec::new(),
         })
     }
@@ -83,7 +94,7 @@ impl Contact {
     /// [`CasesError::Physics`].
     pub fn particle_wall(&mut self, x: &[Pt2], f: &mut [Vec2]) -> Result<(), CasesError> {
         if let Some(p) = &self.particle_wall {
-            accumulate_wall_repulsion(x, f, &self.walls[0], p).map_err(phys)?;
+            accumulate_wall_repulsion(x, f, &self.particle_floor, p).map_err(phys)?;
         }
         Ok(())
     }

@@ -4,6 +4,8 @@
 
 pub mod adhesion;
 pub mod contact;
+pub mod fluid;
 pub mod grid;
+pub mod kernel;
 pub mod membrane;
 pub mod rigid;

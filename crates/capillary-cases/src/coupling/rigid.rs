@@ -11,6 +11,9 @@ use rigid_body::RigidBody2;
 pub struct RigidScratch {
     elements: Vec<Element>,
     loads: Vec<Vec2>,
+    /// Direct-forcing reactions of the last forcing pass, the force **on the body** per marker \[lu\]
+    /// (`ibm.load_method = "reaction"`; empty before the first pass). Part of the checkpoint.
+    pub reactions: Vec<Vec2>,
 }
 
 impl RigidScratch {
@@ -60,9 +63,29 @@ impl RigidScratch {
     }
 }
 
-/// One-step borrowing adapter: a rigid body as an IBM body.
+impl RigidScratch {
+    /// Adds the stored direct-forcing reactions of the previous step at the markers
+    /// ([`RigidBody2::accumulate_marker_forces`]); returns their sum \[lu\] (zero before the first forcing pass).
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`] from the rigid body.
+    pub fn accumulate_reactions(&mut self, body: &mut RigidBody2) -> Result<Vec2, CasesError> {
+        if self.reactions.is_empty() {
+            return Ok(Vec2::zeros());
+        }
+        body.accumulate_marker_forces(&self.reactions)
+            .map_err(|e| CasesError::Physics {
+                stage: "rigid reaction loads",
+                message: e.to_string(),
+            })?;
+        Ok(self.reactions.iter().sum())
+    }
+}
+
+/// One-step borrowing adapter: a rigid body as an IBM body; the direct-forcing reactions it receives are stored in
+/// the second field (for `ibm.load_method = "reaction"`).
 #[derive(Debug)]
-pub struct RigidMarkers<'a>(pub &'a RigidBody2);
+pub struct RigidMarkers<'a>(pub &'a RigidBody2, pub &'a mut Vec<Vec2>);
 
 impl LagrangianBody for RigidMarkers<'_> {
     fn marker_positions(&self) -> &[Pt2] {
@@ -75,6 +98,10 @@ impl LagrangianBody for RigidMarkers<'_> {
         MarkerForcing::Velocity(self.0.marker_velocities())
     }
     fn receive_velocities(&mut self, _u: &[Vec2]) {}
+    fn receive_forces(&mut self, f: &[Vec2]) {
+        self.1.clear();
+        self.1.extend_from_slice(f);
+    }
 }
 
 #[cfg(test)]
@@ -89,7 +116,8 @@ mod tests {
             .kind(BodyKind::Fixed)
             .build()
             .unwrap();
-        let a = RigidMarkers(&b);
+        let mut r = Vec::new();
+        let a = RigidMarkers(&b, &mut r);
         assert_eq!(a.marker_positions().len(), 2 * 8 + 2 * 2);
         match a.forcing() {
             MarkerForcing::Velocity(v) => assert!(v.iter().all(|u| u.norm() == 0.0)),

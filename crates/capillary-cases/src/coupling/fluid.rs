@@ -1,0 +1,139 @@
+//! [`Fluid`]: the scene's lattice Boltzmann solver with the collision operator chosen at run time
+//! (`lattice.collision`), dispatched once per call (the cell loop inside stays statically dispatched).
+
+use lbm_core::{Bgk, Guo, LbmError, Solver, SolverState, Threads, Trt, Vec2};
+
+/// Collision operator of a scene (`lattice.collision`), physics.md §3.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CollisionKind {
+    /// Single relaxation time (the study's choice), default.
+    #[default]
+    Bgk,
+    /// Two relaxation times with the magic parameter Λ = 3/16 (viscosity-independent wall location).
+    Trt,
+}
+
+impl CollisionKind {
+    /// Lower-case name as in the TOML.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Bgk => "bgk",
+            Self::Trt => "trt",
+        }
+    }
+}
+
+/// The scene's fluid: a Guo-forced D2Q9 solver with BGK or TRT collision.
+#[derive(Debug)]
+pub enum Fluid {
+    /// BGK collision.
+    Bgk(Solver<Bgk, Guo>),
+    /// TRT collision (Λ = 3/16).
+    Trt(Solver<Trt, Guo>),
+}
+
+macro_rules! each {
+    ($self:expr, $s:ident => $body:expr) => {
+        match $self {
+            Fluid::Bgk($s) => $body,
+            Fluid::Trt($s) => $body,
+        }
+    };
+}
+
+impl Fluid {
+    /// An empty solver (no boundaries yet) on `lattice` with relaxation time `tau`.
+    ///
+    /// # Errors
+    /// [`LbmError`] for an invalid `tau` or lattice.
+    pub fn new(
+        kind: CollisionKind,
+        lattice: lbm_core::Lattice,
+        tau: f64,
+    ) -> Result<Self, LbmError> {
+        Ok(match kind {
+            CollisionKind::Bgk => Self::Bgk(Solver::new(lattice, Bgk::new(tau)?, Guo)?),
+            CollisionKind::Trt => Self::Trt(Solver::new(lattice, Trt::with_tau(tau)?, Guo)?),
+        })
+    }
+
+    /// Which collision operator runs.
+    pub fn kind(&self) -> CollisionKind {
+        match self {
+            Self::Bgk(_) => CollisionKind::Bgk,
+            Self::Trt(_) => CollisionKind::Trt,
+        }
+    }
+
+    /// Lattice shape.
+    pub fn lattice(&self) -> lbm_core::Lattice {
+        each!(self, s => s.lattice())
+    }
+    /// Kinematic viscosity ν = (τ − ½)/3 \[lu\].
+    pub fn viscosity(&self) -> f64 {
+        each!(self, s => s.viscosity())
+    }
+    /// Density field ρ as of the last [`Fluid::compute_macroscopic`].
+    pub fn density(&self) -> &[f64] {
+        each!(self, s => s.density())
+    }
+    /// Force-shifted velocity field as of the last [`Fluid::compute_macroscopic`] \[lu\].
+    pub fn velocity(&self) -> &[Vec2] {
+        each!(self, s => s.velocity())
+    }
+    /// Density, velocity and the writable body-force density field, borrowed together (IBM coupling).
+    pub fn coupling_fields(&mut self) -> (&[f64], &[Vec2], &mut [Vec2]) {
+        each!(self, s => s.coupling_fields())
+    }
+    /// Sets the body-force density to zero everywhere.
+    pub fn clear_body_force(&mut self) {
+        each!(self, s => s.clear_body_force())
+    }
+    /// Recomputes ρ and the force-shifted u from the populations.
+    pub fn compute_macroscopic(&mut self) {
+        each!(self, s => s.compute_macroscopic())
+    }
+    /// Thread choice of the kernel (bitwise identical results).
+    pub fn set_threads(&mut self, threads: Threads) {
+        each!(self, s => s.set_threads(threads))
+    }
+    /// Adds a boundary condition.
+    ///
+    /// # Errors
+    /// [`LbmError`] if the boundary does not fit the lattice.
+    pub fn add_boundary(
+        &mut self,
+        boundary: Box<dyn lbm_core::boundary::Boundary>,
+    ) -> Result<(), LbmError> {
+        each!(self, s => s.add_boundary(boundary).map(|_| ()))
+    }
+    /// Sets every node to equilibrium with `(ρ, u) = init(i, j)`.
+    ///
+    /// # Errors
+    /// [`LbmError`] for a non-positive density or a velocity beyond the Mach limit.
+    pub fn initialize_equilibrium(
+        &mut self,
+        init: impl FnMut(usize, usize) -> (f64, Vec2),
+    ) -> Result<(), LbmError> {
+        each!(self, s => s.initialize_equilibrium(init))
+    }
+    /// One collide–stream step with the boundaries.
+    ///
+    /// # Errors
+    /// [`LbmError`] from the solver (non-finite value, Mach limit).
+    pub fn step(&mut self) -> Result<(), LbmError> {
+        each!(self, s => s.step())
+    }
+    /// Serialisable state (checkpoints).
+    pub fn state(&self) -> SolverState {
+        each!(self, s => s.state())
+    }
+    /// Restores a state taken with [`Fluid::state`].
+    ///
+    /// # Errors
+    /// [`LbmError`] if the state does not fit the solver.
+    pub fn restore_state(&mut self, state: SolverState) -> Result<(), LbmError> {
+        each!(self, s => s.restore_state(state))
+    }
+}

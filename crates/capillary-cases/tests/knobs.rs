@@ -1,0 +1,171 @@
+//! The accuracy/cost knobs of a scene configuration reach the physics: collision operator, IB kernel, forcing
+//! iterations, spreading, load method, and the soft particle's numerical lift (config.rs docs).
+
+use capillary_cases::DEFAULT_SCENE_TOML;
+use capillary_cases::config::{KernelKind, LoadMethod, ParticleMechanics, SceneConfig};
+use capillary_cases::coupling::fluid::{CollisionKind, Fluid};
+use capillary_cases::coupling::kernel::SceneKernel;
+use capillary_cases::scene::{BuildOptions, Particle, Scene};
+
+fn cfg(edit: &str) -> SceneConfig {
+    // append overrides as TOML so the test also covers the field names users write
+    cfg_from(DEFAULT_SCENE_TOML, edit)
+}
+
+fn soft_cfg() -> SceneConfig {
+    let e = capillary_cases::scenes::find("cell_over_soft_particle").unwrap();
+    cfg_from(e.toml, "")
+}
+
+fn cfg_from(text: &str, edit: &str) -> SceneConfig {
+    let mut base: toml::Table = toml::from_str(text).unwrap();
+    let over: toml::Table = toml::from_str(edit).unwrap();
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => b.extend(o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+    SceneConfig::from_toml_str(&toml::to_string(&base).unwrap(), "<test>").unwrap()
+}
+
+#[test]
+fn collision_and_kernel_choices_are_built() {
+    let s = Scene::build(
+        &cfg("[lattice]\ncollision = \"trt\"\n[ibm]\nkernel = \"peskin4\"\niterations = 3\n"),
+        &BuildOptions::default(),
+    )
+    .unwrap();
+    assert!(
+        matches!(s.fluid, Fluid::Trt(_)),
+        "lattice.collision = trt builds a TRT solver"
+    );
+    assert_eq!(s.fluid.kind(), CollisionKind::Trt);
+    let ibm = s.ibm.as_ref().expect("bodies need the IBM");
+    assert!(
+        matches!(ibm.kernel(), SceneKernel::Peskin4(_)),
+        "ibm.kernel = peskin4"
+    );
+    assert_eq!(ibm.config().iterations, 3, "ibm.iterations reaches ibm-mls");
+    let d = Scene::build(&cfg(""), &BuildOptions::default()).unwrap();
+    assert!(
+        matches!(d.fluid, Fluid::Bgk(_)),
+        "default collision is BGK (the study's)"
+    );
+    assert!(matches!(
+        d.ibm.as_ref().unwrap().kernel(),
+        SceneKernel::MlsExponential(_)
+    ));
+}
+
+#[test]
+fn out_of_range_iterations_are_refused_with_the_field_name() {
+    for bad in [0usize, 51] {
+        let mut c = cfg("");
+        c.ibm.iterations = bad;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("ibm.iterations") && e.contains("[1, 50]"), "{e}");
+    }
+}
+
+#[test]
+fn every_kernel_runs_a_few_coupled_steps() {
+    for k in [
+        KernelKind::MlsExponential,
+        KernelKind::MlsCubicSpline,
+        KernelKind::Roma3,
+        KernelKind::Peskin4,
+    ] {
+        let mut c = cfg("[lattice]\nn_h = 16\n[particle]\naspect_ratio = 0.75\n");
+        c.ibm.kernel = k;
+        let mut s = Scene::build(&c, &BuildOptions::default()).unwrap();
+        for _ in 0..20 {
+            s.step().unwrap_or_else(|e| panic!("{}: {e}", k.name()));
+        }
+        assert!(s.sample().delta_p.unwrap().is_finite(), "{}", k.name());
+    }
+}
+
+#[test]
+fn reaction_load_method_moves_a_rigid_particle_like_the_probe_method() {
+    // A rigid particle released without bonds is dragged downstream by either load method; both loads are the
+    // same physical force measured two ways, so the displacements agree in sign and order of magnitude.
+    let mut dx = Vec::new();
+    for m in [LoadMethod::Probe, LoadMethod::Reaction] {
+        let mut c = cfg("[lattice]\nn_h = 16\n[particle]\naspect_ratio = 0.75\n");
+        c.scene = capillary_cases::config::SceneKind::ParticleAlone;
+        c.cell = None;
+        let p = c.particle.as_mut().unwrap();
+        p.mechanics = ParticleMechanics::Rigid;
+        p.phys_gap = 0.5e-6;
+        p.density_ratio = capillary_cases::config::MIN_DENSITY_RATIO_REACTION;
+        let a = c.adhesion.as_mut().unwrap();
+        a.phys_y_cr = 0.6e-6;
+        a.phys_rest_length = 0.5e-6;
+        a.sigma_tilde = 1e-9;
+        c.ibm.load_method = m;
+        let mut s = Scene::build(&c, &BuildOptions::default()).unwrap();
+        let x0 = s.sample().particle_center.unwrap()[0];
+        for _ in 0..3000 {
+            s.step().unwrap_or_else(|e| panic!("{m:?}: {e}"));
+        }
+        dx.push(s.sample().particle_center.unwrap()[0] - x0);
+    }
+    // just below the density limit the reaction method is refused up front, naming the field and the limit
+    let mut c =
+        cfg("[lattice]\nn_h = 16\n[particle]\naspect_ratio = 0.75\nmechanics = \"rigid\"\n");
+    c.ibm.load_method = LoadMethod::Reaction;
+    c.particle.as_mut().unwrap().density_ratio = 3.9;
+    let e = c.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("particle.density_ratio") && e.contains(">= 4"),
+        "{e}"
+    );
+    assert!(
+        dx[0] > 0.0 && dx[1] > 0.0,
+        "both methods drag the particle downstream: {dx:?}"
+    );
+    let ratio = dx[1] / dx[0];
+    assert!(
+        (0.5..2.0).contains(&ratio),
+        "reaction/probe displacement ratio {ratio} outside [0.5, 2] (same force, two estimators): {dx:?}"
+    );
+}
+
+#[test]
+fn soft_particle_is_lifted_and_its_bonds_start_at_rest() {
+    let c = soft_cfg();
+    let p = c.particle.as_ref().unwrap();
+    assert_eq!(p.mechanics, ParticleMechanics::Soft);
+    let s = Scene::build(&c, &BuildOptions::default()).unwrap();
+    let Some(Particle::Soft(m)) = &s.particle else {
+        panic!("default scene has a soft particle")
+    };
+    let y_min = m.vertices().iter().map(|v| v.y).fold(f64::MAX, f64::min);
+    // N_H = 30: Δx = 250 nm, gap 12.5 nm = 0.05Δx < min_wall_gap = 0.5Δx → base at 0.5Δx
+    assert!(
+        (y_min - p.min_wall_gap).abs() < 1e-12,
+        "base at min_wall_gap·Δx = {}: got {y_min}",
+        p.min_wall_gap
+    );
+    let link = s.adhesion.as_ref().unwrap();
+    assert!(link.bond_fraction() == 1.0, "bonds in range at t = 0");
+    // bonds measured from the virtual wall: the initial bond length equals the rest length, so no bond force
+    let mut s = s;
+    let x = match &s.particle {
+        Some(Particle::Soft(m)) => m.vertices().to_vec(),
+        _ => unreachable!(),
+    };
+    let f = s.adhesion.as_mut().unwrap().compute_forces(&x).unwrap();
+    let fmax = f.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    assert!(
+        fmax < 1e-12,
+        "bond force at rest {fmax} (virtual wall at the lift)"
+    );
+    // a rigid particle is not lifted
+    let mut r = cfg("");
+    r.particle.as_mut().unwrap().mechanics = ParticleMechanics::Rigid;
+    assert_eq!(r.particle.as_ref().unwrap().lift(1e-7), 0.0);
+}
