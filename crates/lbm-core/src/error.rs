@@ -81,6 +81,37 @@ pub enum LbmError {
         /// Node y index.
         y: usize,
     },
+    /// The density left the accepted band |ρ/ρ₀ − 1| ≤ limit (ρ₀ = 1): the flow is no longer weakly
+    /// compressible, so its velocity field is not a solution of the incompressible equations the
+    /// scheme approximates (compressibility error O(Δρ/ρ₀)). Occurs for creeping flows at large τ,
+    /// whose pressure drop Δp ~ μU/L gives Δρ/ρ₀ ~ Ma²/Re, for a boundary that leaks or injects
+    /// mass, and in the last steps before a blow-up.
+    #[error(
+        "density {rho:.6} at node ({x}, {y}) at step {step} deviates from rho0 = 1 by more than the \
+         limit {limit} (weakly compressible regime |rho - 1| <= limit)"
+    )]
+    DensityDeviation {
+        /// Step counter when detected.
+        step: u64,
+        /// Node x index.
+        x: usize,
+        /// Node y index.
+        y: usize,
+        /// The density found.
+        rho: f64,
+        /// The accepted maximum of |ρ − 1|.
+        limit: f64,
+    },
+    /// A run-time limit given to the solver (Mach or density limit) is not in its accepted range.
+    #[error("{name} = {value} is invalid: must be {accepted}")]
+    InvalidLimit {
+        /// Which setter (`"mach_limit"`, `"density_limit"`).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The accepted range, in words.
+        accepted: &'static str,
+    },
     /// A restored state does not fit this solver.
     #[error("checkpoint does not fit this solver: {0}")]
     StateMismatch(String),

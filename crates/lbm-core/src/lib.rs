@@ -18,8 +18,9 @@
 //!   no allocation per step; serial and parallel runs are bitwise identical.
 //! * **Macroscopic fields**: density, pressure, velocity, deviatoric stress from the
 //!   non-equilibrium populations (with the force correction).
-//! * **Errors** ([`LbmError`]): τ out of range, Mach number too high, grid too small, missing or
-//!   conflicting boundaries, non-finite values (with the step and the node).
+//! * **Errors** ([`LbmError`]): τ out of range, Mach number too high, density outside the weakly
+//!   compressible band, grid too small, missing or conflicting boundaries, non-finite values (with
+//!   the step and the node).
 //!
 //! ## Units and conventions
 //! Lattice units throughout: Δx = Δt = 1, reference density ρ₀ = 1, c_s² = 1/3, pressure
@@ -70,7 +71,8 @@ pub use forcing::{Forcing, Guo, NoForce};
 pub use lattice::Lattice;
 pub use parallel::Threads;
 pub use solver::{
-    DEFAULT_CHECK_INTERVAL, DEFAULT_MACH_LIMIT, DEFAULT_PARALLEL_MIN_NODES, Solver, SolverState,
+    DEFAULT_CHECK_INTERVAL, DEFAULT_DENSITY_LIMIT, DEFAULT_MACH_LIMIT, DEFAULT_PARALLEL_MIN_NODES,
+    Solver, SolverState,
 };
 
 /// 2D vector of f64 (nalgebra), used for velocities and forces.

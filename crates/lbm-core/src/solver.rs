@@ -9,6 +9,18 @@ use crate::kernel;
 use crate::{Lattice, LbmError, PdfField, Threads, Vec2};
 use nalgebra::Matrix2;
 
+/// Default limit of the density deviation |ρ/ρ₀ − 1| checked by [`Solver::check`] (ρ₀ = 1).
+///
+/// A weakly compressible flow at the Mach limit 0.3 has density variations of order Ma² ≈ 0.09 in
+/// the bulk; impulsively started flows show short transients above that at singular nodes (measured:
+/// 1.109 at the inlet–wall corner of the Schäfer–Turek channel at step 100). The default 0.5 flags only
+/// gross departures from the weakly compressible regime, which otherwise run on silently with finite
+/// values and speeds below the Mach limit: a creeping flow at large τ (pressure drop Δp ~ μU/L,
+/// Δρ/ρ₀ ~ Ma²/Re) or a boundary that leaks mass (measured for issue #8: a lid-driven 32² cavity at
+/// τ = 1000, Ma = 0.001 reaches |ρ − 1| = 0.69 by step 20 000). Tighten it with
+/// [`Solver::set_density_limit`] to about the Ma² of the flow for production runs.
+pub const DEFAULT_DENSITY_LIMIT: f64 = 0.5;
+
 /// Default limit of the lattice Mach number |u|/c_s accepted for prescribed and initial velocities
 /// and checked by [`Solver::check`]. Compressibility errors grow as Ma²; 0.3 is the usual upper end
 /// of the usable range for the D2Q9 second-order equilibrium (Krüger et al. 2017, §7.3.2).
@@ -67,6 +79,7 @@ pub struct Solver<C: Collision, F: Forcing> {
     step: u64,
     check_interval: u64,
     mach_limit: f64,
+    density_limit: f64,
     parallel_min_nodes: usize,
 }
 
@@ -123,6 +136,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             step: 0,
             check_interval: DEFAULT_CHECK_INTERVAL,
             mach_limit: DEFAULT_MACH_LIMIT,
+            density_limit: DEFAULT_DENSITY_LIMIT,
             parallel_min_nodes: DEFAULT_PARALLEL_MIN_NODES,
         };
         s.initialize_equilibrium(|_, _| (1.0, Vec2::zeros()))?;
@@ -163,9 +177,39 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         self.check_interval = interval;
     }
 
-    /// Accepted lattice Mach number |u|/c_s (default [`DEFAULT_MACH_LIMIT`]).
-    pub fn set_mach_limit(&mut self, limit: f64) {
+    /// Accepted lattice Mach number |u|/c_s (default [`DEFAULT_MACH_LIMIT`]), used for prescribed
+    /// and initial velocities and by [`Solver::check`].
+    ///
+    /// Errors with [`LbmError::InvalidLimit`] unless 0 < `limit` ≤ 1 (a NaN limit would disable the
+    /// check silently, since every comparison with NaN is false; above 1 the D2Q9 equilibrium is
+    /// meaningless).
+    pub fn set_mach_limit(&mut self, limit: f64) -> Result<(), LbmError> {
+        if !(limit > 0.0 && limit <= 1.0) {
+            return Err(LbmError::InvalidLimit {
+                name: "mach_limit",
+                value: limit,
+                accepted: "in (0, 1]",
+            });
+        }
         self.mach_limit = limit;
+        Ok(())
+    }
+
+    /// Accepted density deviation |ρ − 1| checked by [`Solver::check`] (default
+    /// [`DEFAULT_DENSITY_LIMIT`]); `f64::INFINITY` turns the check off (finiteness and positivity
+    /// are still checked).
+    ///
+    /// Errors with [`LbmError::InvalidLimit`] for a limit that is not positive (or NaN).
+    pub fn set_density_limit(&mut self, limit: f64) -> Result<(), LbmError> {
+        if !(limit > 0.0) {
+            return Err(LbmError::InvalidLimit {
+                name: "density_limit",
+                value: limit,
+                accepted: "> 0 (f64::INFINITY disables the band check)",
+            });
+        }
+        self.density_limit = limit;
+        Ok(())
     }
 
     /// Attach a boundary condition. Errors if its edge lies on a periodic axis or already has a
@@ -484,8 +528,10 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         }
     }
 
-    /// Check every population is finite and every density positive and every speed within the
-    /// Mach limit; names the first offending node.
+    /// Check every population is finite, every density positive and within the density band
+    /// |ρ − 1| ≤ [`Solver::set_density_limit`], and every speed within the Mach limit; names the
+    /// first offending node ([`LbmError::NonFinite`], [`LbmError::DensityDeviation`],
+    /// [`LbmError::MachNumber`]).
     pub fn check(&self) -> Result<(), LbmError> {
         let lat = self.lattice;
         let limit = self.mach_limit * CS2.sqrt();
@@ -498,6 +544,15 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
                         step: self.step,
                         x: i,
                         y: j,
+                    });
+                }
+                if (r - 1.0).abs() > self.density_limit {
+                    return Err(LbmError::DensityDeviation {
+                        step: self.step,
+                        x: i,
+                        y: j,
+                        rho: r,
+                        limit: self.density_limit,
                     });
                 }
                 let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
