@@ -201,7 +201,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     ///
     /// Errors with [`LbmError::InvalidLimit`] for a limit that is not positive (or NaN).
     pub fn set_density_limit(&mut self, limit: f64) -> Result<(), LbmError> {
-        if !(limit > 0.0) {
+        if limit.is_nan() || limit <= 0.0 {
             return Err(LbmError::InvalidLimit {
                 name: "density_limit",
                 value: limit,
