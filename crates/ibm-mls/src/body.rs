@@ -145,6 +145,112 @@ pub fn split_to_vertices(
     Ok(())
 }
 
+/// Marker retraction of Breugem (2012, J. Comput. Phys. 231:4469, §2.3) \[Δx\]: r_d = 0.3 Δx, found for his
+/// regularised-delta kernel with multi-direct forcing. For reference; this crate's MLS kernel needs more
+/// ([`RETRACTION_MLS_EXPONENTIAL`]).
+pub const RETRACTION_BREUGEM: f64 = 0.3;
+
+/// Marker retraction r_d \[Δx\] measured for [`crate::MlsExponential`] (α = 0.3, r_w = 1.5 Δx) with half-shift
+/// direct forcing (3 multi-direct iterations, plain spreading, markers ≈ 1 Δx apart): r_d = 0.5 Δx.
+///
+/// Rule (not a fit to the reference value): the r_d that cancels the first-order term of the reaction drag across
+/// resolutions. Schäfer–Turek 2D-1 at u_max = 0.1, C_D(N_D) = C∞ + a(r_d)/N_D + …: a = 6.5 at r_d = 0 (C_D 6.34,
+/// 6.04, 5.88 at N_D = 10, 20, 40) and dC_D/dr_d = −13.3/N_D, so a vanishes at r_d = 0.49; measured at r_d = 0.5:
+/// 5.69, 5.70, 5.72 (flat within 0.5 %). See VALIDATION.md §5 for the other kernels.
+pub const RETRACTION_MLS_EXPONENTIAL: f64 = 0.5;
+
+/// Parallel offset of a closed counter-clockwise chain by `distance` \[lu\] along the outward normals (negative:
+/// inwards), into `out` (one vertex per input vertex; overwrites).
+///
+/// Every edge moves by `distance` along its outward normal n_l, and vertex k (between edges a = k − 1 and b = k) to
+/// the intersection of the two moved edges: v'_k = v_k + distance (n_a + n_b)/(1 + n_a·n_b). For a regular n-gon of
+/// circumradius R the result is the regular n-gon of circumradius R + distance/cos(π/n) (the same polygon, its
+/// edges at distance |distance| from the original ones).
+///
+/// Use: marker retraction (Breugem 2012, J. Comput. Phys. 231:4469, §2.3): put the direct-forcing markers on the
+/// chain offset by −r_d so that the diffuse interface, which the fluid sees about r_d outside the markers, sits on the
+/// true surface (see [`MarkerSet::fixed_retracted`] and VALIDATION.md for the measured r_d). Loads by probes are then
+/// evaluated from the **true** chain ([`chain_elements`] of the original vertices).
+///
+/// Errors: those of [`chain_elements_into`] for the input; |distance| not finite or > 5 Δx
+/// ([`IbmError::InvalidParameter`]); two adjacent edges turning by more than 150° (the miter would be unbounded) or an
+/// offset edge that shrinks to zero or reverses (`|distance|` too large for the local radius of curvature)
+/// ([`IbmError::DegenerateChain`] naming the element); `out` of the wrong length.
+pub fn offset_chain_into(vertices: &[Pt2], distance: f64, out: &mut [Pt2]) -> Result<(), IbmError> {
+    if !(distance.is_finite() && distance.abs() <= 5.0) {
+        return Err(IbmError::InvalidParameter {
+            name: "offset distance",
+            value: distance,
+            accepted: "finite, |distance| <= 5 (grid spacings)",
+        });
+    }
+    let n = vertices.len();
+    if out.len() != n {
+        return Err(IbmError::LengthMismatch {
+            what: "offset chain out",
+            got: out.len(),
+            expected: n,
+        });
+    }
+    // Validates the chain (>= 3 vertices, finite, no zero-length edge) edge by edge.
+    let normal = |l: usize| -> Result<Vec2, IbmError> {
+        let d = vertices[(l + 1) % n] - vertices[l];
+        let len = d.norm();
+        if !len.is_finite() {
+            return Err(IbmError::DegenerateChain {
+                element: l,
+                reason: "non-finite vertex",
+            });
+        }
+        if len <= 0.0 {
+            return Err(IbmError::DegenerateChain {
+                element: l,
+                reason: "zero-length element",
+            });
+        }
+        Ok(Vec2::new(d.y, -d.x) / len)
+    };
+    if n < 3 {
+        return Err(IbmError::DegenerateChain {
+            element: 0,
+            reason: "fewer than 3 vertices",
+        });
+    }
+    // 1 + cos(150°): sharper turns are refused.
+    const MIN_MITER_DENOM: f64 = 1.0 - 0.866_025_403_784_438_6;
+    let mut n_prev = normal(n - 1)?;
+    for k in 0..n {
+        let n_next = normal(k)?;
+        let denom = 1.0 + n_prev.dot(&n_next);
+        if denom < MIN_MITER_DENOM {
+            return Err(IbmError::DegenerateChain {
+                element: k,
+                reason: "edges turn by more than 150 degrees: offset undefined",
+            });
+        }
+        out[k] = vertices[k] + (n_prev + n_next) * (distance / denom);
+        n_prev = n_next;
+    }
+    for l in 0..n {
+        let (a, b) = (vertices[l], vertices[(l + 1) % n]);
+        let (a2, b2) = (out[l], out[(l + 1) % n]);
+        if (b2 - a2).dot(&(b - a)) <= 1e-9 * (b - a).norm_squared() {
+            return Err(IbmError::DegenerateChain {
+                element: l,
+                reason: "offset edge vanishes or reverses: distance too large for the local curvature",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Allocating form of [`offset_chain_into`].
+pub fn offset_chain(vertices: &[Pt2], distance: f64) -> Result<Vec<Pt2>, IbmError> {
+    let mut out = vec![Pt2::origin(); vertices.len()];
+    offset_chain_into(vertices, distance, &mut out)?;
+    Ok(out)
+}
+
 /// A circle of `n` vertices, counter-clockwise, centre `c`, radius `r` \[lu\]; vertex k at angle 2πk/n + `phase`.
 /// A convenience for tests, examples and fixed cylinders.
 pub fn circle_vertices(c: Pt2, r: f64, n: usize, phase: f64) -> Vec<Pt2> {
@@ -200,6 +306,33 @@ impl MarkerSet {
             velocities: vec![Vec2::zeros(); n],
             reactions: vec![Vec2::zeros(); n],
         })
+    }
+}
+
+impl MarkerSet {
+    /// A fixed (U^d = 0) body with its markers **retracted** by `retraction` = r_d \[lu\] inside the closed CCW chain
+    /// `vertices` (the true surface): the markers are the element centroids of [`offset_chain`]`(vertices, −r_d)`
+    /// and ds their element lengths (on a circle of radius R, ds = l (R − r_d)/R).
+    ///
+    /// Marker retraction (Breugem 2012, J. Comput. Phys. 231:4469, §2.3, r_d = 0.3 Δx for his kernel and
+    /// multi-direct forcing) corrects the first-order error of the effective diameter of a diffuse interface: the
+    /// fluid sees the no-slip surface a fraction of Δx outside the markers. The r_d that removes the first-order
+    /// drag error depends on the kernel and forcing; measured for this crate in VALIDATION.md
+    /// ([`RETRACTION_MLS_EXPONENTIAL`]). `retraction = 0` is [`MarkerSet::fixed_from_chain`].
+    ///
+    /// The reaction ([`MarkerSet::reactions`]) is the force on the body as a whole. Probe loads should be taken
+    /// from the true surface: [`chain_elements`]`(vertices)` with [`crate::probe_loads_into`].
+    ///
+    /// Errors: `retraction` negative or not finite ([`IbmError::InvalidParameter`]); those of [`offset_chain`].
+    pub fn fixed_retracted(vertices: &[Pt2], retraction: f64) -> Result<Self, IbmError> {
+        if !(retraction.is_finite() && retraction >= 0.0) {
+            return Err(IbmError::InvalidParameter {
+                name: "retraction",
+                value: retraction,
+                accepted: "finite and >= 0 (grid spacings, inwards)",
+            });
+        }
+        Self::fixed_from_chain(&offset_chain(vertices, -retraction)?)
     }
 }
 
@@ -275,6 +408,102 @@ mod tests {
             (v[1] - Vec2::new(-1.0, 1.25)).norm() < 1e-15,
             "vertex 1 gets ½F_0 + ½F_1"
         );
+    }
+
+    #[test]
+    fn offset_of_a_regular_polygon_is_the_parallel_polygon() {
+        let c = Pt2::new(30.0, 20.0);
+        let (r, n) = (10.0, 63usize);
+        let v = circle_vertices(c, r, n, 0.2);
+        let el = chain_elements(&v).unwrap();
+        for d in [-0.5, -0.3, 0.0, 0.7] {
+            let w = offset_chain(&v, d).unwrap();
+            let r2 = r + d / (std::f64::consts::PI / n as f64).cos();
+            let el2 = chain_elements(&w).unwrap();
+            for (k, p) in w.iter().enumerate() {
+                assert!(
+                    ((p - c).norm() - r2).abs() < 1e-12,
+                    "offset vertex {k} at radius {} != R + d/cos(pi/n) = {r2}",
+                    (p - c).norm()
+                );
+            }
+            for (a, b) in el.iter().zip(&el2) {
+                // Each edge moved by d along its own normal: same normal, centroid shifted by d n.
+                assert!(
+                    (a.normal - b.normal).norm() < 1e-12,
+                    "offset edge normal changed"
+                );
+                assert!(
+                    (b.centroid - (a.centroid + a.normal * d)).norm() < 1e-12,
+                    "offset edge not at distance {d} from the original"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn offset_of_a_square_moves_each_side_by_the_distance() {
+        let sq = [
+            Pt2::new(0.0, 0.0),
+            Pt2::new(4.0, 0.0),
+            Pt2::new(4.0, 4.0),
+            Pt2::new(0.0, 4.0),
+        ];
+        let w = offset_chain(&sq, -0.5).unwrap();
+        let exact = [
+            Pt2::new(0.5, 0.5),
+            Pt2::new(3.5, 0.5),
+            Pt2::new(3.5, 3.5),
+            Pt2::new(0.5, 3.5),
+        ];
+        for (a, b) in w.iter().zip(&exact) {
+            assert!((a - b).norm() < 1e-14, "square offset vertex {a} != {b}");
+        }
+        // Too large an inward offset reverses the edges: a typed error, not a tangled chain.
+        assert!(matches!(
+            offset_chain(&sq, -2.5),
+            Err(IbmError::DegenerateChain { .. })
+        ));
+        assert!(matches!(
+            offset_chain(&sq, f64::NAN),
+            Err(IbmError::InvalidParameter { .. })
+        ));
+        assert!(matches!(
+            MarkerSet::fixed_retracted(&sq, -0.1),
+            Err(IbmError::InvalidParameter {
+                name: "retraction",
+                ..
+            })
+        ));
+        // A hairpin (turn of 180 degrees) has no offset.
+        let pin = [Pt2::new(0.0, 0.0), Pt2::new(2.0, 0.0), Pt2::new(0.0, 1e-9)];
+        assert!(matches!(
+            offset_chain(&pin, 0.1),
+            Err(IbmError::DegenerateChain { .. })
+        ));
+    }
+
+    #[test]
+    fn retracted_marker_set_sits_inside_the_chain() {
+        let c = Pt2::new(0.0, 0.0);
+        let v = circle_vertices(c, 8.0, 50, 0.0);
+        let m0 = MarkerSet::fixed_from_chain(&v).unwrap();
+        let m = MarkerSet::fixed_retracted(&v, 0.4).unwrap();
+        for (a, b) in m0.positions.iter().zip(&m.positions) {
+            assert!(
+                ((a - c).norm() - (b - c).norm() - 0.4).abs() < 1e-12,
+                "marker not retracted by 0.4 along the normal"
+            );
+        }
+        let (l0, l): (f64, f64) = (m0.ds.iter().sum(), m.ds.iter().sum());
+        let ratio = (8.0 * (std::f64::consts::PI / 50.0).cos() - 0.4)
+            / (8.0 * (std::f64::consts::PI / 50.0).cos());
+        assert!(
+            (l / l0 - ratio).abs() < 1e-12,
+            "retracted perimeter ratio {} != {ratio}",
+            l / l0
+        );
+        assert!(m.prescribes_velocity && m.prescribed.iter().all(|u| u.norm() == 0.0));
     }
 
     #[test]

@@ -14,7 +14,11 @@
 //!   multi-direct iterations; plain spreading of given forces for force-prescribing bodies (membranes).
 //!   See [`DirectForcingScheme`] for which velocity to pass.
 //! - **Loads**: the study's normal-probe method, F_l = (−p n + τ·n) l sampled 1.2 Δx along the outward normal
-//!   ([`probe_loads_into`]), and the direct-forcing reaction ([`Ibm::reactions_into`]).
+//!   ([`probe_loads_into`]; optionally integrated over the probe contour with the momentum flux,
+//!   [`ProbeIntegration`]), and the direct-forcing reaction ([`Ibm::reactions_into`]).
+//! - **Marker retraction** (Breugem 2012): markers on the chain offset inwards by r_d ([`offset_chain`],
+//!   [`MarkerSet::fixed_retracted`], measured r_d in [`RETRACTION_MLS_EXPONENTIAL`]) so that the diffuse interface
+//!   sits on the true surface.
 //!
 //! ## Units and conventions
 //! Lattice units throughout: Δx = Δt = 1, ρ0 = 1, c_s² = 1/3, p = c_s² ρ. Node (i, j) sits at (i, j), flat index
@@ -32,8 +36,13 @@
 //! gradients (MLS everywhere, walls included), adjointness and force/torque conservation of spreading. A direct-forced
 //! cylinder: one plain pass leaves ≈ ½ of the slip, 10 multi-direct iterations ≤ 1.2 × 10⁻², ε spreading removes a
 //! uniform slip exactly. Probe loads exact for linear pressure, 0.2 % for a potential vortex's viscous torque.
-//! Schäfer–Turek 2D-1 with lbm-core: at N_D = 40 the probe C_D is 4.8 % low and the reaction C_D 5.4 % high,
-//! both converging at about first order in Δx/D; the 2 % target is not reached at N_D ≤ 40.
+//! Schäfer–Turek 2D-1 (C_D 5.57–5.59) with lbm-core: with the markers on the surface both load methods err at first
+//! order in Δx/D (N_D = 40: probe −4.8 %, reaction +5.4 %). Retracting the markers by
+//! [`RETRACTION_MLS_EXPONENTIAL`] = 0.5 Δx ([`MarkerSet::fixed_retracted`], [`offset_chain`]; the value that
+//! cancels the first-order term across resolutions) and keeping the Mach number low (u_max ∝ 1/N_D) gives a
+//! reaction C_D of 5.558, 5.548, 5.550 at N_D = 20, 30, 40 (within 0.4 % of the range; a CI test asserts 2 % at
+//! N_D = 20), and 5.49 by the probe tractions integrated over the probe contour
+//! ([`ProbeIntegration::ProbeContour`]); the study's element rule stays 7–11 % low at these resolutions.
 //!
 //! ## Features
 //! - `serde`: `Serialize`/`Deserialize` on parameters and small value types (forwards `nalgebra/serde-serialize`).
@@ -68,15 +77,17 @@ mod probe;
 mod weight;
 
 pub use body::{
-    Element, LagrangianBody, MarkerForcing, MarkerSet, chain_elements, chain_elements_into,
-    chain_signed_area, circle_vertices, split_to_vertices, total_force_and_torque,
+    Element, LagrangianBody, MarkerForcing, MarkerSet, RETRACTION_BREUGEM,
+    RETRACTION_MLS_EXPONENTIAL, chain_elements, chain_elements_into, chain_signed_area,
+    circle_vertices, offset_chain, offset_chain_into, split_to_vertices, total_force_and_torque,
 };
 pub use error::IbmError;
 pub use grid::{CS2, GridForceMut, GridShape, GridView};
 pub use ibm::{DirectForcingScheme, ForcingReport, Ibm, IbmConfig, Spreading};
 pub use kernel::{Kernel, MAX_SUPPORT, Mls, Peskin4, Roma3, Stencil, StencilGradient};
 pub use probe::{
-    ElementLoad, FieldSample, LoadReport, Mat2, ProbeParams, probe_loads_into, sample,
+    ElementLoad, FieldSample, LoadReport, Mat2, ProbeIntegration, ProbeParams, probe_loads_into,
+    sample,
 };
 pub use weight::{CubicSpline, Exponential, WeightFunction};
 

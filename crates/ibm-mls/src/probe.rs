@@ -57,6 +57,27 @@ fn sample_with(st: &Stencil, g: &StencilGradient, grid: &GridView<'_>) -> FieldS
     }
 }
 
+/// Over which surface the probe tractions are integrated ([`probe_loads_into`]).
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProbeIntegration {
+    /// The study's rule (seed eqs. 14–15; physics.md §5.6): the traction sampled at the probe is taken as the wall
+    /// traction and multiplied by the element length, F_l = (−p n + τ·n)(X_p) l_l. Its error is first order in h/R
+    /// (R the local radius of curvature): the traction decays away from the wall roughly as R/(R + h), as the force
+    /// transmitted through a contour is nearly the same at every radius. Default.
+    #[default]
+    Element,
+    /// Steady control-surface balance over the contour through the probe points: the same traction integrated over
+    /// the probe contour's element length l_p = l_l + h (tan(θ_a/2) + tan(θ_b/2)) (θ_a, θ_b the turning angles at
+    /// the element's two vertices; l_p = l (R + h)/R on a circle, exact for the parallel-offset polygon), minus the
+    /// momentum flux through it: F_l = \[(−p n + τ·n) − ρ u (u·n)\](X_p) l_p. The force on everything inside the
+    /// contour in steady flow (Newton's second law for the control volume; e.g. Batchelor 1967, §3.1): the
+    /// body-level total is exact for a steady flow past a fixed body when the contour encloses the immersed-boundary
+    /// force support, and it neglects the rate of change of the enclosed momentum otherwise.
+    /// Requires `elements` to be the closed chain in order (neighbours l − 1, l + 1 mod n).
+    ProbeContour,
+}
+
 /// Parameters of the probe load method.
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,15 +88,19 @@ pub struct ProbeParams {
     pub mu: f64,
     /// Reference pressure p_ref \[lu\] subtracted from p (no effect on the net force of a closed chain).
     pub p_ref: f64,
+    /// Integration surface: the element (the study's, default) or the probe contour with the momentum flux.
+    pub integration: ProbeIntegration,
 }
 
 impl ProbeParams {
-    /// Probe parameters with the study's distance 1.2 Δx, viscosity `mu` \[lu\] and p_ref = 0.
+    /// Probe parameters with the study's distance 1.2 Δx, viscosity `mu` \[lu\], p_ref = 0 and the study's
+    /// element integration.
     pub fn new(mu: f64) -> Result<Self, IbmError> {
         let p = Self {
             distance: 1.2,
             mu,
             p_ref: 0.0,
+            integration: ProbeIntegration::Element,
         };
         p.validate()?;
         Ok(p)
@@ -116,7 +141,8 @@ pub struct ElementLoad {
     pub pressure: f64,
     /// Pressure force −(p − p_ref) n l \[lu force per unit depth\], on the body.
     pub pressure_force: Vec2,
-    /// Viscous force (τ·n) l, τ = μ(∇u + ∇uᵀ) \[lu force per unit depth\], on the body.
+    /// Viscous force (τ·n) l, τ = μ(∇u + ∇uᵀ) \[lu force per unit depth\], on the body (with
+    /// [`ProbeIntegration::ProbeContour`]: minus the momentum flux, times l_p).
     pub viscous_force: Vec2,
 }
 
@@ -136,7 +162,8 @@ pub struct LoadReport {
     pub pressure_force: Vec2,
     /// Viscous part Σ_l (τ_l·n_l) l_l \[lu\].
     pub viscous_force: Vec2,
-    /// Σ_l (X_l − c) × F_l about the given centre \[lu\], z-component.
+    /// Σ_l (X_l − c) × F_l about the given centre \[lu\], z-component (arm X_p − c with
+    /// [`ProbeIntegration::ProbeContour`]).
     pub torque: f64,
 }
 
@@ -144,7 +171,14 @@ pub struct LoadReport {
 /// for element l with centroid X_l, outward normal n_l and length l_l, probe X_p = X_l + h n_l (h = 1.2 Δx);
 /// p_l = c_s² ρ(X_p) − p_ref (plus ρ (a_l·n_l) h if `accelerations` are given: the wall pressure
 /// p(X_p) − (∂p/∂n) h with ∂p/∂n = −ρ a·n, as in the `Loads` source); ∇u(X_p) from the kernel derivatives,
-/// taken equal to the wall gradient; τ_l = μ(∇u + ∇uᵀ); F_l = −p_l n_l l_l + (τ_l·n_l) l_l.
+/// taken equal to the wall gradient; τ_l = μ(∇u + ∇uᵀ); F_l = −p_l n_l l_l + (τ_l·n_l) l_l
+/// ([`ProbeIntegration::Element`], default). With [`ProbeIntegration::ProbeContour`] the same tractions are
+/// integrated over the probe contour, F_l = \[(−p_l n_l + τ_l·n_l) − ρ u (u·n_l)\] l_p (see there); the momentum-flux
+/// part is added to `viscous_force` and the length factor applied to both parts, and the torque arm is the probe
+/// point X_p − c instead of the centroid.
+///
+/// With markers retracted inside the surface ([`crate::MarkerSet::fixed_retracted`]) pass the elements of the
+/// **true** surface: the probes then sit h outside it.
 ///
 /// Writes one [`ElementLoad`] per element into `out` (overwrites) and returns the totals with the torque about
 /// `centre`. Split element forces to vertices with [`crate::split_to_vertices`]. Allocation-free.
@@ -167,6 +201,16 @@ pub fn probe_loads_into<K: Kernel>(
     let mut st = Stencil::default();
     let mut g = StencilGradient::default();
     let mut rep = LoadReport::default();
+    let n = elements.len();
+    let contour = params.integration == ProbeIntegration::ProbeContour;
+    if contour && n < 3 {
+        return Err(IbmError::DegenerateChain {
+            element: 0,
+            reason: "probe-contour integration needs a closed chain of at least 3 elements",
+        });
+    }
+    // tan(θ/2) of the turn from normal a to normal b (positive for a left turn of a CCW chain).
+    let half_turn = |a: Vec2, b: Vec2| (a.x * b.y - a.y * b.x) / (1.0 + a.dot(&b)).max(1e-12);
     for (l, (e, o)) in elements.iter().zip(out.iter_mut()).enumerate() {
         let xp = e.centroid + e.normal * params.distance;
         kernel.build(l, xp, &grid.shape, &mut st, Some(&mut g))?;
@@ -177,10 +221,29 @@ pub fn probe_loads_into<K: Kernel>(
         }
         let strain = s.grad_u + s.grad_u.transpose();
         let traction = strain * e.normal * params.mu;
-        *o = ElementLoad {
-            pressure: p,
-            pressure_force: -e.normal * (p * e.length),
-            viscous_force: traction * e.length,
+        *o = if contour {
+            let prev = elements[(l + n - 1) % n].normal;
+            let next = elements[(l + 1) % n].normal;
+            let lp = e.length
+                + params.distance * (half_turn(prev, e.normal) + half_turn(e.normal, next));
+            if lp.is_nan() || lp <= 0.0 {
+                return Err(IbmError::DegenerateChain {
+                    element: l,
+                    reason: "probe contour element of non-positive length (probe distance too large for the curvature)",
+                });
+            }
+            let flux = s.u * (s.rho * s.u.dot(&e.normal));
+            ElementLoad {
+                pressure: p,
+                pressure_force: -e.normal * (p * lp),
+                viscous_force: (traction - flux) * lp,
+            }
+        } else {
+            ElementLoad {
+                pressure: p,
+                pressure_force: -e.normal * (p * e.length),
+                viscous_force: traction * e.length,
+            }
         };
         if !(o.force().x.is_finite() && o.force().y.is_finite()) {
             return Err(IbmError::NonFinite {
@@ -192,7 +255,12 @@ pub fn probe_loads_into<K: Kernel>(
         rep.viscous_force += o.viscous_force;
         let f = o.force();
         rep.force += f;
-        let r = e.centroid - centre;
+        // Arm: the element centroid (study), or the probe point on the contour (control-surface balance).
+        let r = if contour {
+            xp - centre
+        } else {
+            e.centroid - centre
+        };
         rep.torque += r.x * f.y - r.y * f.x;
     }
     Ok(rep)

@@ -8,10 +8,14 @@
 //! - Potential vortex u_θ = K/r around the polygon (the flow outside a cylinder spinning at Ω = K/R²):
 //!   τ_rθ = −2μK/r², so the probe torque is Σ R_c τ_rθ(R_c + h) l = −2μK N l R_c/(R_c + h)²
 //!   (→ −4πμΩR² as h → 0). MLS interpolates this curved field to second order: measured 2e-3 (exponential), 2e-4 (cubic); tolerance 5e-3.
+//! - `ProbeIntegration::ProbeContour` (control-surface balance over the probe contour, the parallel polygon of apothem
+//!   R_c + h, element length l_p = l (R_c + h)/R_c): linear pressure gives −(R_c + h) l_p (N/2) g exactly; the vortex
+//!   torque with the probe-point arm is Σ (R_c + h) τ_rθ(R_c + h) l_p = −2μK N l/R_c, the same at every h (the
+//!   torque transmitted through any circle of a potential vortex); a uniform stream's momentum flux cancels.
 
 use ibm_mls::{
-    CS2, GridShape, GridView, Kernel, MlsCubic, MlsExponential, ProbeParams, Pt2, Vec2,
-    chain_elements, circle_vertices, probe_loads_into,
+    CS2, GridShape, GridView, Kernel, MlsCubic, MlsExponential, ProbeIntegration, ProbeParams, Pt2,
+    Vec2, chain_elements, circle_vertices, probe_loads_into,
 };
 
 const SHAPE: GridShape = GridShape {
@@ -167,4 +171,97 @@ fn probe_viscous_torque_of_a_potential_vortex_matches_the_analytic_shear() {
             rep.force
         );
     }
+}
+
+#[test]
+fn probe_contour_integration_is_exact_for_linear_pressure_and_transmits_the_vortex_torque() {
+    let c = centre();
+    let el = chain_elements(&circle_vertices(c, R, N, 0.01)).unwrap();
+    let (rc, l) = polygon();
+    let mut out = vec![Default::default(); N];
+    let kernel = MlsExponential::default();
+    // Linear pressure, fluid at rest.
+    let g = Vec2::new(1e-3, -4e-4);
+    let (rho, u) = fields(
+        |x, y| 0.34 + g.x * (x - c.x) + g.y * (y - c.y),
+        |_, _| Vec2::zeros(),
+    );
+    let grid = GridView {
+        shape: SHAPE,
+        rho: &rho,
+        u: &u,
+    };
+    for h in [0.5, 1.2, 2.0] {
+        let params = ProbeParams {
+            distance: h,
+            integration: ProbeIntegration::ProbeContour,
+            ..ProbeParams::new(0.05).unwrap()
+        };
+        let rep = probe_loads_into(&kernel, &grid, &el, None, &params, c, &mut out).unwrap();
+        let lp = l * (rc + h) / rc;
+        let exact = -g * ((rc + h) * lp * N as f64 / 2.0);
+        let err = (rep.force - exact).norm() / exact.norm();
+        assert!(
+            err < 1e-9,
+            "h = {h}: contour pressure force rel. error {err} > 1e-9 (analytic: −g × area of the contour polygon)"
+        );
+    }
+    // Potential vortex: the torque through the contour does not depend on h.
+    let (k, mu) = (0.1, 0.1);
+    let (rho, u) = fields(
+        |x, y| {
+            let r2 = (x - c.x).powi(2) + (y - c.y).powi(2);
+            0.34 - 0.5 * k * k / r2.max(1.0)
+        },
+        |x, y| {
+            let (dx, dy) = (x - c.x, y - c.y);
+            let r2 = (dx * dx + dy * dy).max(1.0);
+            Vec2::new(-dy, dx) * (k / r2)
+        },
+    );
+    let grid = GridView {
+        shape: SHAPE,
+        rho: &rho,
+        u: &u,
+    };
+    let exact = -2.0 * mu * k * N as f64 * l / rc;
+    for h in [1.2, 2.0, 3.0] {
+        let params = ProbeParams {
+            distance: h,
+            integration: ProbeIntegration::ProbeContour,
+            ..ProbeParams::new(mu).unwrap()
+        };
+        let rep = probe_loads_into(&kernel, &grid, &el, None, &params, c, &mut out).unwrap();
+        let err = (rep.torque - exact).abs() / exact.abs();
+        println!(
+            "h = {h}: contour vortex torque {:.6e} vs {exact:.6e}, rel err {err:.2e}",
+            rep.torque
+        );
+        assert!(
+            err < 5e-3,
+            "h = {h}: contour torque rel. error {err} > 5e-3 (analytic −2μK N l/R_c, independent of h)"
+        );
+    }
+    // Uniform stream at uniform density: element fluxes ρU(U·n)l_p are non-zero but cancel on the closed contour.
+    let (rho, u) = fields(|_, _| 0.34, |_, _| Vec2::new(0.07, -0.03));
+    let grid = GridView {
+        shape: SHAPE,
+        rho: &rho,
+        u: &u,
+    };
+    let params = ProbeParams {
+        integration: ProbeIntegration::ProbeContour,
+        ..ProbeParams::new(0.05).unwrap()
+    };
+    let rep = probe_loads_into(&kernel, &grid, &el, None, &params, c, &mut out).unwrap();
+    let largest = out.iter().map(|o| o.force().norm()).fold(0.0, f64::max);
+    assert!(
+        largest > 1e-4,
+        "element momentum fluxes should not vanish: {largest}"
+    );
+    assert!(
+        rep.force.norm() < 1e-12,
+        "uniform stream: net contour force {:?} != 0 (closed contour)",
+        rep.force
+    );
 }
