@@ -324,6 +324,18 @@ impl MarkerSet {
     /// from the true surface: [`chain_elements`]`(vertices)` with [`crate::probe_loads_into`].
     ///
     /// Errors: `retraction` negative or not finite ([`IbmError::InvalidParameter`]); those of [`offset_chain`].
+    ///
+    /// ```
+    /// use ibm_mls::{chain_elements, circle_vertices, MarkerSet, Pt2, RETRACTION_MLS_EXPONENTIAL};
+    /// let c = Pt2::new(50.0, 40.0);
+    /// let surface = circle_vertices(c, 20.0, 126, 0.0); // the true surface, D = 40 lu
+    /// let body = MarkerSet::fixed_retracted(&surface, RETRACTION_MLS_EXPONENTIAL)?;
+    /// let apothem = 20.0 * (std::f64::consts::PI / 126.0).cos();
+    /// assert!(((body.positions[0] - c).norm() - (apothem - 0.5)).abs() < 1e-12);
+    /// let elements = chain_elements(&surface)?; // probe loads from the true surface
+    /// assert_eq!(elements.len(), body.positions.len());
+    /// # Ok::<(), ibm_mls::IbmError>(())
+    /// ```
     pub fn fixed_retracted(vertices: &[Pt2], retraction: f64) -> Result<Self, IbmError> {
         if !(retraction.is_finite() && retraction >= 0.0) {
             return Err(IbmError::InvalidParameter {

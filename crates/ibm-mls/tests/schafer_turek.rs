@@ -174,10 +174,10 @@ fn schafer_turek_2d1_drag_within_two_percent() {
 }
 
 /// Resolution study with retraction, converged (C_D change < 10⁻⁵ per 4/3 D/U_mean), N_D = 20, 30, 40 in diffusive
-/// scaling, with Richardson extrapolation of the reaction and probe-contour C_D. About 25 minutes in release on
-/// 2 shared cores (the N_D = 40 run takes 2.4 × 10⁵ steps).
+/// scaling, with Richardson extrapolation of the reaction and study-probe C_D. 15 (idle) to 40 (shared) minutes on
+/// 2 cores (the N_D = 40 run takes 1.9 × 10⁵ steps).
 #[test]
-#[ignore = "converged N_D = 20, 30, 40 runs with retraction in diffusive scaling: about 25 minutes"]
+#[ignore = "converged N_D = 20, 30, 40 runs with retraction in diffusive scaling: 15-40 minutes"]
 fn schafer_turek_2d1_resolution_study_with_retraction() {
     let out = runs(&[20, 30, 40].map(|n| Case {
         probes: vec![1.2, 2.0],
@@ -215,9 +215,11 @@ fn schafer_turek_2d1_resolution_study_with_retraction() {
 }
 
 /// The published probe rule alone (seed eqs. 14–15, element integration, 1.2 Δx) within 2 %: NOT met at the
-/// resolutions affordable here (N_D = 40 with retraction: −6.4 %; without: −4.8 %). Kept as the honest target.
+/// resolutions affordable here (N_D = 40 retracted, u_max = 0.025: 5.184, −7.1 %; N_D = 40 on the surface,
+/// u_max = 0.1: 5.315, −4.8 %). It converges at an observed order of 0.56 (N_D = 20, 30, 40), so 2 % would need
+/// N_D of several hundred. Kept as the honest target. About 30 minutes.
 #[test]
-#[ignore = "fails: the study's probe rule is 5-6 % low at N_D = 40 (first order in h/R and diffuse layer); would need N_D of order 150"]
+#[ignore = "fails: the study's probe rule is 7 % low at N_D = 40 (first order in h/R plus the diffuse layer); 30 minutes"]
 fn schafer_turek_2d1_study_probe_rule_within_two_percent() {
     let o = &runs(&[retracted(40)])[0];
     assert!(
