@@ -311,8 +311,10 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     }
 
     /// Set every node to equilibrium f = f^eq(ρ, u) with `(ρ, u) = init(i, j)`; the body force
-    /// is left as it is. Errors on a non-positive or non-finite density or a velocity beyond the
-    /// Mach limit (the first offending node is named through the error's speed).
+    /// is left as it is. Errors on a non-positive or non-finite density ([`LbmError::NonFinite`]), a
+    /// density outside the band |ρ − 1| ≤ [`Solver::set_density_limit`]
+    /// ([`LbmError::DensityDeviation`], naming the node), or a velocity beyond the Mach limit (the
+    /// first offending node is named through the error's speed).
     pub fn initialize_equilibrium(
         &mut self,
         mut init: impl FnMut(usize, usize) -> (f64, Vec2),
@@ -326,6 +328,15 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
                         step: self.step,
                         x: i,
                         y: j,
+                    });
+                }
+                if (rho - 1.0).abs() > self.density_limit {
+                    return Err(LbmError::DensityDeviation {
+                        step: self.step,
+                        x: i,
+                        y: j,
+                        rho,
+                        limit: self.density_limit,
                     });
                 }
                 self.check_speed("initial velocity", u.norm())?;

@@ -103,3 +103,19 @@ fn invalid_limits_are_refused() {
     s.set_mach_limit(0.2).unwrap();
     s.set_density_limit(0.3).unwrap();
 }
+
+#[test]
+fn initial_state_outside_the_density_band_is_refused() {
+    // E.g. a developed channel flow at τ = 10, Ma = 0.29 on 65 × 17 nodes needs ρ_in = 1 + 24νu_max L/H² ≈ 2.1
+    // at the inlet: refused before the first step, naming the node.
+    let mut s = creeping_cavity();
+    let err = s
+        .initialize_equilibrium(|i, _| (if i == 3 { 1.6 } else { 1.0 }, Vec2::zeros()))
+        .expect_err("ρ = 1.6 is outside |ρ − 1| <= 0.5");
+    assert!(
+        matches!(err, LbmError::DensityDeviation { step: 0, x: 3, y: 0, limit, .. } if limit == DEFAULT_DENSITY_LIMIT),
+        "{err:?}"
+    );
+    s.initialize_equilibrium(|i, _| (if i == 3 { 1.4 } else { 1.0 }, Vec2::zeros()))
+        .expect("ρ = 1.4 is inside the band");
+}
