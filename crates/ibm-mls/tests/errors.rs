@@ -169,3 +169,83 @@ fn non_positive_density_is_an_error_not_a_nan() {
     );
     assert!(f.iter().all(|v| v.x.is_finite() && v.y.is_finite()));
 }
+
+#[test]
+fn retraction_and_probe_contour_reject_bad_geometry_with_typed_errors() {
+    use ibm_mls::{
+        MarkerSet, ProbeIntegration, chain_elements, circle_vertices, offset_chain,
+        probe_loads_into,
+    };
+    let c = Pt2::new(20.0, 20.0);
+    let circle = circle_vertices(c, 3.0, 20, 0.0);
+    // Retracting by more than the radius reverses every edge.
+    assert!(matches!(
+        MarkerSet::fixed_retracted(&circle, 3.5),
+        Err(IbmError::DegenerateChain { .. })
+    ));
+    assert!(matches!(
+        MarkerSet::fixed_retracted(&circle, f64::INFINITY),
+        Err(IbmError::InvalidParameter {
+            name: "retraction",
+            ..
+        })
+    ));
+    assert!(matches!(
+        offset_chain(&circle, 6.0),
+        Err(IbmError::InvalidParameter { .. })
+    ));
+    // Probe-contour integration needs a closed chain: two elements are refused, not integrated.
+    let shape = GridShape {
+        nx: 40,
+        ny: 40,
+        periodic_x: false,
+        periodic_y: false,
+    };
+    let rho = vec![1.0; shape.len()];
+    let u = vec![Vec2::zeros(); shape.len()];
+    let grid = GridView {
+        shape,
+        rho: &rho,
+        u: &u,
+    };
+    let el = chain_elements(&circle).unwrap();
+    let params = ProbeParams {
+        integration: ProbeIntegration::ProbeContour,
+        ..ProbeParams::new(0.1).unwrap()
+    };
+    let mut out = vec![Default::default(); 2];
+    assert!(matches!(
+        probe_loads_into(
+            &MlsExponential::default(),
+            &grid,
+            &el[..2],
+            None,
+            &params,
+            c,
+            &mut out
+        ),
+        Err(IbmError::DegenerateChain { .. })
+    ));
+    // A probe contour of non-positive length (probe distance beyond the radius of curvature on a concave side) is
+    // an error: a clockwise (inside-out) circle of radius 3 has normals pointing to the centre, so probes 4 Δx along
+    // them cross it (l_p = l − h · 2 tan(π/20) < 0).
+    let cw: Vec<Pt2> = circle.iter().rev().copied().collect();
+    let el = chain_elements(&cw).unwrap();
+    let mut out = vec![Default::default(); el.len()];
+    let far = ProbeParams {
+        distance: 4.0,
+        ..params
+    };
+    assert!(matches!(
+        probe_loads_into(
+            &MlsExponential::default(),
+            &grid,
+            &el,
+            None,
+            &far,
+            c,
+            &mut out
+        ),
+        Err(IbmError::DegenerateChain { .. })
+    ));
+}
