@@ -145,7 +145,7 @@ pub fn split_to_vertices(
     Ok(())
 }
 
-/// Marker retraction of Breugem (2012, J. Comput. Phys. 231:4469, §2.3) \[Δx\]: r_d = 0.3 Δx, found for his
+/// Marker retraction of Breugem (2012, J. Comput. Phys. 231:4469) \[Δx\]: r_d = 0.3 Δx, found for his
 /// regularised-delta kernel with multi-direct forcing. For reference; this crate's MLS kernel needs more
 /// ([`RETRACTION_MLS_EXPONENTIAL`]).
 pub const RETRACTION_BREUGEM: f64 = 0.3;
@@ -167,7 +167,7 @@ pub const RETRACTION_MLS_EXPONENTIAL: f64 = 0.5;
 /// circumradius R the result is the regular n-gon of circumradius R + distance/cos(π/n) (the same polygon, its
 /// edges at distance |distance| from the original ones).
 ///
-/// Use: marker retraction (Breugem 2012, J. Comput. Phys. 231:4469, §2.3): put the direct-forcing markers on the
+/// Use: marker retraction (Breugem 2012, J. Comput. Phys. 231:4469): put the direct-forcing markers on the
 /// chain offset by −r_d so that the diffuse interface, which the fluid sees about r_d outside the markers, sits on the
 /// true surface (see [`MarkerSet::fixed_retracted`] and VALIDATION.md for the measured r_d). Loads by probes are then
 /// evaluated from the **true** chain ([`chain_elements`] of the original vertices).
@@ -314,7 +314,7 @@ impl MarkerSet {
     /// `vertices` (the true surface): the markers are the element centroids of [`offset_chain`]`(vertices, −r_d)`
     /// and ds their element lengths (on a circle of radius R, ds = l (R − r_d)/R).
     ///
-    /// Marker retraction (Breugem 2012, J. Comput. Phys. 231:4469, §2.3, r_d = 0.3 Δx for his kernel and
+    /// Marker retraction (Breugem 2012, J. Comput. Phys. 231:4469; r_d = 0.3 Δx for his kernel and
     /// multi-direct forcing) corrects the first-order error of the effective diameter of a diffuse interface: the
     /// fluid sees the no-slip surface a fraction of Δx outside the markers. The r_d that removes the first-order
     /// drag error depends on the kernel and forcing; measured for this crate in VALIDATION.md
