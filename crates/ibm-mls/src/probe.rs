@@ -70,10 +70,11 @@ pub enum ProbeIntegration {
     /// Steady control-surface balance over the contour through the probe points: the same traction integrated over
     /// the probe contour's element length l_p = l_l + h (tan(θ_a/2) + tan(θ_b/2)) (θ_a, θ_b the turning angles at
     /// the element's two vertices; l_p = l (R + h)/R on a circle, exact for the parallel-offset polygon), minus the
-    /// momentum flux through it: F_l = \[(−p n + τ·n) − ρ u (u·n)\](X_p) l_p. The force on everything inside the
-    /// contour in steady flow (the integral momentum balance of the control volume; e.g. Batchelor 1967, An Introduction to Fluid Dynamics, ch. 3): the
-    /// body-level total is exact for a steady flow past a fixed body when the contour encloses the immersed-boundary
-    /// force support, and it neglects the rate of change of the enclosed momentum otherwise.
+    /// momentum flux through it: F_l = \[(−p n + τ·n) − ρ u (u·n)\](X_p) l_p. This is the force on everything
+    /// inside the contour in steady flow (the integral momentum balance of a control volume; e.g. Batchelor 1967,
+    /// An Introduction to Fluid Dynamics, ch. 3): the body-level total is exact for a steady flow past a fixed body
+    /// when the contour encloses the immersed-boundary force support; it neglects the rate of change of the
+    /// enclosed momentum otherwise.
     /// Requires `elements` to be the closed chain in order (neighbours l − 1, l + 1 mod n).
     ProbeContour,
 }
