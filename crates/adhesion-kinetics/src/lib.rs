@@ -78,7 +78,9 @@ pub mod substrate;
 pub use error::AdhesionError;
 pub use events::{BondEvent, EventKind, EventLog, StepReport};
 pub use ligand::{Ligand, LigandPattern, ligands_from_density};
-pub use population::{BondPopulation, BondState, KineticsMode, KineticsOptions, PopulationState};
+pub use population::{
+    BondGeometry, BondPopulation, BondState, KineticsMode, KineticsOptions, PopulationState,
+};
 pub use rate_law::{Bell, BondRegime, ConstantRates, Dembo, RateLaw, RateModel, step_probability};
 pub use rng::CounterRng;
 pub use spring::BondSpring;

@@ -38,12 +38,34 @@ pub struct KineticsOptions {
     /// default bounds these discretisation errors by about 5 %. `update` returns
     /// [`AdhesionError::RateStepTooLarge`] instead of silently exceeding it.
     pub max_k_dt: f64,
+    /// How a bond's length and force direction are measured (default [`BondGeometry::WallNormal`], the study's).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub geometry: BondGeometry,
 }
 
 impl Default for KineticsOptions {
     fn default() -> Self {
-        Self { max_k_dt: 0.1 }
+        Self {
+            max_k_dt: 0.1,
+            geometry: BondGeometry::WallNormal,
+        }
     }
+}
+
+/// Geometry of a bond between a ligand site `x_l` and the wall.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum BondGeometry {
+    /// The study's eq. 13 (physics.md §6.4): length `y = (x_l − o)·n`, the site's gap to the wall, and force
+    /// `F = −σ(y − λ) n` along the wall normal. A bond then resists only wall-normal motion: a bonded body can
+    /// slide along the wall without stretching it.
+    #[default]
+    WallNormal,
+    /// Adhesive-dynamics spring (Hammer & Apte 1992, Biophys. J. 63:35; Dembo et al. 1988): the receptor is the
+    /// wall point under the ligand when the bond forms, `x_r = o + s_r t` (stored in [`BondState::Bound`]), the
+    /// length is `y = |x_l − x_r|` and the force `F = −σ(y − λ) (x_l − x_r)/y` acts along the bond, so sliding
+    /// stretches it and raises its rupture rate. At formation (`x_l` straight above `x_r`) both geometries agree.
+    Anchored,
 }
 
 /// State of one ligand.
@@ -61,6 +83,10 @@ pub enum BondState {
         formed_time: f64,
         /// Value of the update counter at formation.
         formed_update: u64,
+        /// Tangential coordinate `s_r = (x_r − o)·t` of the receptor on the wall \[length\]: the foot of the
+        /// ligand site at formation ([`BondGeometry::Anchored`]; unused by [`BondGeometry::WallNormal`]).
+        #[cfg_attr(feature = "serde", serde(default))]
+        anchor: f64,
     },
 }
 
@@ -255,6 +281,7 @@ impl<R: RateLaw> BondPopulation<R> {
                         wall,
                         formed_time: time,
                         formed_update: updates,
+                        anchor: foot(&substrate.walls[wall], &self.ligands[i].site(vertices)),
                     };
                     self.events.push(BondEvent {
                         ligand_id: id,
@@ -271,6 +298,7 @@ impl<R: RateLaw> BondPopulation<R> {
                         wall,
                         formed_time,
                         formed_update,
+                        ..
                     },
                 ) => {
                     *bond = BondState::Free;
@@ -335,6 +363,7 @@ impl<R: RateLaw> BondPopulation<R> {
                     wall,
                     formed_time: self.state.time,
                     formed_update: self.state.updates,
+                    anchor: foot(&substrate.walls[wall], &self.ligands[i].site(vertices)),
                 };
             }
         }
@@ -378,10 +407,10 @@ impl<R: RateLaw> BondPopulation<R> {
             }
         }
         for (l, b) in self.ligands.iter().zip(&self.state.bonds) {
-            if let BondState::Bound { wall, .. } = *b {
+            if let BondState::Bound { wall, anchor, .. } = *b {
                 let w = &substrate.walls[wall];
-                let y = w.gap(&l.site(vertices));
-                l.spread(w.normal() * (-self.spring.tension(y)), forces);
+                let (y, dir) = bond_vector(self.options.geometry, w, &l.site(vertices), anchor);
+                l.spread(dir * (-self.spring.tension(y)), forces);
             }
         }
         Ok(())
@@ -403,10 +432,15 @@ impl<R: RateLaw> BondPopulation<R> {
         }
         self.check_vertices(vertices)?;
         for (l, b) in self.ligands.iter().zip(&self.state.bonds) {
-            if let BondState::Bound { wall, .. } = *b {
+            if let BondState::Bound { wall, anchor, .. } = *b {
                 let w = checked_wall(substrate, wall, l.id)?;
-                let y = w.gap(&checked_site(l, vertices)?);
-                total += w.normal() * (-self.spring.tension(y));
+                let (y, dir) = bond_vector(
+                    self.options.geometry,
+                    w,
+                    &checked_site(l, vertices)?,
+                    anchor,
+                );
+                total += dir * (-self.spring.tension(y));
             }
         }
         Ok(total)
@@ -454,9 +488,15 @@ impl<R: RateLaw> BondPopulation<R> {
                         }
                     }
                 }
-                (BondState::Bound { wall, .. }, KineticsMode::Kinetic(law)) => {
+                (BondState::Bound { wall, anchor, .. }, KineticsMode::Kinetic(law)) => {
                     let w = checked_wall(substrate, wall, l.id)?;
-                    let stretch = self.spring.stretch(w.gap(&checked_site(l, vertices)?));
+                    let (y, _) = bond_vector(
+                        self.options.geometry,
+                        w,
+                        &checked_site(l, vertices)?,
+                        anchor,
+                    );
+                    let stretch = self.spring.stretch(y);
                     let k = law.k_off(stretch, sigma);
                     let p = checked_probability("k_off", k, dt, limit, l.id, stretch)?;
                     if p > 0.0 && rng.uniform(l.id, step) < p {
@@ -622,6 +662,29 @@ fn checked_wall(
             wall,
             n_walls: substrate.len(),
         })
+}
+
+/// Tangential coordinate of the foot of `x` on wall `w` (the receptor position of a bond formed at `x`).
+#[inline]
+fn foot(w: &crate::Wall, x: &Pt2) -> f64 {
+    (x - w.origin()).dot(&w.tangent())
+}
+
+/// Bond length and unit direction (from the wall towards the ligand) for the chosen geometry.
+#[inline]
+fn bond_vector(geometry: BondGeometry, w: &crate::Wall, x: &Pt2, anchor: f64) -> (f64, Vec2) {
+    match geometry {
+        BondGeometry::WallNormal => (w.gap(x), w.normal()),
+        BondGeometry::Anchored => {
+            let d = x - (w.origin() + w.tangent() * anchor);
+            let y = d.norm();
+            if y > 0.0 {
+                (y, d / y)
+            } else {
+                (0.0, w.normal())
+            }
+        }
+    }
 }
 
 /// First wall whose capture window contains `x`, with the gap.

@@ -169,6 +169,7 @@ fn restore_rejects_inconsistent_states() {
         wall: 0,
         formed_time: 1.0,
         formed_update: 0,
+        anchor: 0.0,
     };
     assert!(
         a.restore(s).is_err(),

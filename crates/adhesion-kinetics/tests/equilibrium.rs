@@ -80,7 +80,10 @@ fn two_state_chain_relaxes_as_geometric_and_reaches_pf_over_pf_plus_pr() {
         11,
     )
     .unwrap()
-    .with_options(KineticsOptions { max_k_dt: 0.1 })
+    .with_options(KineticsOptions {
+        max_k_dt: 0.1,
+        ..KineticsOptions::default()
+    })
     .unwrap();
     let v = flat_chain(n_sites, gap);
     let wall = Substrate::bottom(0.0).unwrap();

@@ -63,13 +63,18 @@ fn top_and_tilted_walls_pull_along_minus_their_normal() {
     let channel = Substrate::channel(0.0, 100.0).unwrap();
     let mut pop = permanent(vec![Ligand::new(2, 2, 0.5).unwrap()], 4, spring);
     assert_eq!(pop.bind_in_range(&v, &channel).unwrap(), 1);
-    assert_eq!(
-        pop.bonds()[0],
-        adhesion_kinetics::BondState::Bound {
-            wall: 1,
-            formed_time: 0.0,
-            formed_update: 0
-        }
+    assert!(
+        matches!(
+            pop.bonds()[0],
+            adhesion_kinetics::BondState::Bound {
+                wall: 1,
+                formed_time,
+                formed_update: 0,
+                ..
+            } if formed_time == 0.0
+        ),
+        "{:?}",
+        pop.bonds()[0]
     );
     let f = pop.total_force(&v, &channel).unwrap();
     assert!(
@@ -209,4 +214,43 @@ fn force_buffer_is_untouched_on_error() {
         f.iter().all(|x| *x == Vec2::new(1.0, 1.0)),
         "forces modified on error"
     );
+}
+
+#[test]
+fn anchored_bond_resists_sliding_and_wall_normal_bond_does_not() {
+    use adhesion_kinetics::{BondGeometry, KineticsOptions};
+    // λ = 12.5, σ = 3; a square resting at the rest length, bonded, then slid by δ along the wall.
+    let spring = BondSpring::with_half_rest_length(3.0, 25.0).unwrap();
+    let wall = Substrate::bottom(0.0).unwrap();
+    let delta = 5.0;
+    for geometry in [BondGeometry::WallNormal, BondGeometry::Anchored] {
+        let mut pop = permanent(vec![Ligand::new(0, 0, 0.5).unwrap()], 4, spring)
+            .with_options(KineticsOptions {
+                geometry,
+                ..KineticsOptions::default()
+            })
+            .unwrap();
+        let v = square(12.5);
+        assert_eq!(pop.bind_in_range(&v, &wall).unwrap(), 1);
+        // at formation both geometries exert nothing (ligand straight above its receptor, at rest length)
+        assert!(pop.total_force(&v, &wall).unwrap().norm() < 1e-12);
+        let slid: Vec<Pt2> = v.iter().map(|p| Pt2::new(p.x + delta, p.y)).collect();
+        let f = pop.total_force(&slid, &wall).unwrap();
+        match geometry {
+            BondGeometry::WallNormal => assert!(
+                f.norm() < 1e-12,
+                "the study's wall-normal bond (eq. 13) is not stretched by sliding: {f:?}"
+            ),
+            BondGeometry::Anchored => {
+                // analytic: y = √(λ² + δ²), F = −σ(y − λ)(δ, λ)/y (Hammer & Apte 1992 spring)
+                let y = (12.5f64 * 12.5 + delta * delta).sqrt();
+                let expected = Vec2::new(delta, 12.5) * (-3.0 * (y - 12.5) / y);
+                assert!(
+                    (f - expected).norm() < 1e-12,
+                    "anchored bond force {f:?} != analytic {expected:?}"
+                );
+                assert!(f.x < 0.0, "the anchored bond pulls the body back upstream");
+            }
+        }
+    }
 }

@@ -300,7 +300,10 @@ fn mean_lifetime_converges_to_one_over_k_r_at_first_order_in_dt() {
             500,
         )
         .unwrap()
-        .with_options(KineticsOptions { max_k_dt: 0.25 })
+        .with_options(KineticsOptions {
+            max_k_dt: 0.25,
+            ..KineticsOptions::default()
+        })
         .unwrap();
         pop.bind_in_range(&v, &wall).unwrap();
         let mut life = Vec::with_capacity(n);

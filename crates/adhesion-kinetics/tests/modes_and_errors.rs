@@ -242,16 +242,27 @@ fn rate_above_the_accuracy_limit_is_a_typed_error_and_leaves_the_state_unchanged
     );
 
     // Raising the documented limit lets the step run.
-    let mut pop = pop.with_options(KineticsOptions { max_k_dt: 1e3 }).unwrap();
+    let mut pop = pop
+        .with_options(KineticsOptions {
+            max_k_dt: 1e3,
+            ..KineticsOptions::default()
+        })
+        .unwrap();
     assert!(pop.update(1, 1.0, &v, &wall).is_ok());
     assert!(
         pop.clone()
-            .with_options(KineticsOptions { max_k_dt: f64::NAN })
+            .with_options(KineticsOptions {
+                max_k_dt: f64::NAN,
+                ..KineticsOptions::default()
+            })
             .is_err()
     );
     assert!(
         pop.clone()
-            .with_options(KineticsOptions { max_k_dt: 0.0 })
+            .with_options(KineticsOptions {
+                max_k_dt: 0.0,
+                ..KineticsOptions::default()
+            })
             .is_err()
     );
 }

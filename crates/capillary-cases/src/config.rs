@@ -357,6 +357,17 @@ impl ParticleConfig {
     }
 }
 
+/// Bond geometry (`adhesion.bond_geometry`, physics.md §6.4); see [`AdhesionConfig::bond_geometry`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BondGeometryKind {
+    /// Spring from the receptor anchored at formation to the ligand (default).
+    #[default]
+    Anchored,
+    /// The study's eq. 13 read literally: wall-normal length and force.
+    WallNormal,
+}
+
 /// Bond-rate law (physics.md §7.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -394,6 +405,13 @@ pub struct AdhesionConfig {
     pub rate_law: RateLawKind,
     /// Bell reactive compliance `γ` \[m\]; default 0.5·10⁻⁹ \[assumption\] (Bell only).
     pub phys_gamma: f64,
+    /// Bond geometry: `anchored` (default) or `wall_normal`. `wall_normal` is the study's eq. 13 read literally
+    /// (physics.md §6.4): length = the ligand's gap to the wall, force along the wall normal, so a bonded particle
+    /// slides along the wall without stretching its bonds (measured: the rigid adhering particle slides 0.34 H by
+    /// t·u_max/H = 5 with all bonds intact). `anchored` ties each bond to the receptor under the ligand at formation
+    /// (Hammer & Apte 1992 adhesive dynamics): length `|x_l − x_r|`, force along the bond, so sliding stretches
+    /// bonds and raises their rupture rate \[assumption: the study calls `y_l` the bond length\].
+    pub bond_geometry: BondGeometryKind,
 }
 
 impl Default for AdhesionConfig {
@@ -410,6 +428,7 @@ impl Default for AdhesionConfig {
             phys_kbt: 4.28e-21,
             rate_law: RateLawKind::Dembo,
             phys_gamma: 0.5e-9,
+            bond_geometry: BondGeometryKind::Anchored,
         }
     }
 }

@@ -460,6 +460,105 @@ pub fn run_sweep(
     }
 }
 
+/// Observables drawn across a sweep by [`write_sweep_overview`]: file stem, axis label, summary getter, and what a
+/// missing value means.
+type OverviewSpec = (
+    &'static str,
+    &'static str,
+    fn(&Summary) -> Option<f64>,
+    &'static str,
+);
+
+const OVERVIEWS: [OverviewSpec; 4] = [
+    (
+        "delta_p_max",
+        "δp max (cell stretching)",
+        |s| s.delta_p_max,
+        "no cell",
+    ),
+    (
+        "r_min_over_h",
+        "r_min / H (closest cell–particle approach)",
+        |s| s.r_min_over_h,
+        "no cell or particle",
+    ),
+    (
+        "n_l_final",
+        "N_L / N_L,0 at t_end",
+        |s| s.n_l_final,
+        "no particle",
+    ),
+    (
+        "t_detach",
+        "detachment time t·u_max/H (N_L = 0)",
+        |s| s.t_detach,
+        "never detached",
+    ),
+];
+
+/// Writes the overview of a sweep under `root`: `overview.csv` (one row per case: status and every summary number)
+/// and one bar chart per observable (`overview_<observable>.png`: δp max, r_min/H, final N_L, detachment time).
+/// Failed cases are listed with their error in the CSV and without a bar in the figures.
+///
+/// # Errors
+/// [`CasesError::Output`] on write or drawing failures.
+pub fn write_sweep_overview(
+    root: &Path,
+    results: &[(String, CaseOutcome)],
+) -> Result<(), CasesError> {
+    use std::fmt::Write as _;
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6e}"));
+    let mut csv = String::from(
+        "case,status,delta_p_max,t_delta_p_max,delta_p_final,r0_over_h,r_min_over_h,t_detach,n_l_final,n_l_max,wall_seconds,error\n",
+    );
+    for (name, o) in results {
+        match o {
+            CaseOutcome::Done(s) | CaseOutcome::Skipped(s) => {
+                let _ = writeln!(
+                    csv,
+                    "{name},{},{},{},{},{},{},{},{},{},{:.1},",
+                    if matches!(o, CaseOutcome::Done(_)) {
+                        "done"
+                    } else {
+                        "skipped"
+                    },
+                    opt(s.delta_p_max),
+                    opt(s.t_delta_p_max),
+                    opt(s.delta_p_final),
+                    opt(s.r0_over_h),
+                    opt(s.r_min_over_h),
+                    opt(s.t_detach),
+                    opt(s.n_l_final),
+                    opt(s.n_l_max),
+                    s.wall_seconds
+                );
+            }
+            CaseOutcome::Failed(e) => {
+                let msg = e.to_string().replace([',', '\n'], ";");
+                let _ = writeln!(csv, "{name},failed,,,,,,,,,,{msg}");
+            }
+        }
+    }
+    write_atomic(&root.join("overview.csv"), csv.as_bytes())?;
+    for (stem, label, get, missing) in OVERVIEWS {
+        let bars: Vec<crate::output::plot::OverviewBar> = results
+            .iter()
+            .map(|(name, o)| match o {
+                CaseOutcome::Done(s) | CaseOutcome::Skipped(s) => (name.clone(), get(s)),
+                CaseOutcome::Failed(_) => (format!("{name} [failed]"), None),
+            })
+            .collect();
+        let png = crate::output::plot::overview_png(
+            &bars,
+            &format!("sweep overview: {label}"),
+            label,
+            missing,
+        )?;
+        crate::output::plot::write_png(&root.join(format!("overview_{stem}.png")), &png)?;
+    }
+    Ok(())
+}
+
 /// Whether a run directory holds a finished run.
 pub fn is_finished(dir: &Path) -> bool {
     dir.join(SUMMARY_FILE).is_file()

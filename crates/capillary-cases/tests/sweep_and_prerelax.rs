@@ -48,6 +48,15 @@ values = [0.005]
             c.name
         );
     }
+    // the overview: a CSV row per case and a figure per observable
+    capillary_cases::run::write_sweep_overview(&root, &res).unwrap();
+    let csv = std::fs::read_to_string(root.join("overview.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "header + one row per case:\n{csv}");
+    assert!(csv.lines().skip(1).all(|l| l.contains(",done,")), "{csv}");
+    for stem in ["delta_p_max", "r_min_over_h", "n_l_final", "t_detach"] {
+        let png = std::fs::read(root.join(format!("overview_{stem}.png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "overview_{stem}.png is a PNG");
+    }
     // rerun: both skipped
     let res = run_sweep(&cases, &root, 2, &|_, _| {});
     assert!(

@@ -4,8 +4,8 @@
 use crate::config::{AdhesionConfig, RateLawKind};
 use crate::error::CasesError;
 use adhesion_kinetics::{
-    AdhesionError, Bell, BondPopulation, BondSpring, Dembo, KineticsMode, KineticsOptions,
-    LigandPattern, RateLaw, Substrate, ligands_from_density,
+    AdhesionError, Bell, BondGeometry, BondPopulation, BondSpring, Dembo, KineticsMode,
+    KineticsOptions, LigandPattern, RateLaw, Substrate, ligands_from_density,
 };
 use ibm_mls::{Pt2, Vec2};
 use lbm_core::units::UnitConverter;
@@ -111,7 +111,13 @@ impl AdhesionLink {
             seed,
         )
         .map_err(|e| phys("bond population", e))?
-        .with_options(KineticsOptions { max_k_dt: f64::MAX })
+        .with_options(KineticsOptions {
+            max_k_dt: f64::MAX,
+            geometry: match cfg.bond_geometry {
+                crate::config::BondGeometryKind::Anchored => BondGeometry::Anchored,
+                crate::config::BondGeometryKind::WallNormal => BondGeometry::WallNormal,
+            },
+        })
         .map_err(|e| phys("bond population", e))?;
         let initial = population
             .bind_in_range(vertices, &substrate)

@@ -284,3 +284,77 @@ mod tests {
         assert!(encode_png(&px[..10], 2, 2).is_err());
     }
 }
+
+/// One bar of a sweep overview: case name and value (`None`: no value, e.g. the case failed or never detached).
+pub type OverviewBar = (String, Option<f64>);
+
+/// Horizontal bar chart of one observable across the cases of a sweep (one bar per case, labelled by case name;
+/// cases without a value are listed with "–" and the reason in `missing`). Returns PNG bytes.
+///
+/// # Errors
+/// [`CasesError::Output`] on drawing or encoding failures.
+pub fn overview_png(
+    bars: &[OverviewBar],
+    title: &str,
+    value_label: &str,
+    missing: &str,
+) -> Result<Vec<u8>, CasesError> {
+    ensure_font()?;
+    let row = 22u32;
+    let (w, h) = (1100u32, 120 + row * bars.len().max(1) as u32);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let root = root
+            .titled(title, ("sans-serif", 20).into_font())
+            .map_err(draw_err)?;
+        let (labels, plot) = root.split_horizontally(430);
+        let hi = bars
+            .iter()
+            .filter_map(|b| b.1)
+            .fold(0.0f64, |a, v| a.max(v.abs()))
+            .max(1e-12);
+        let n = bars.len().max(1);
+        let mut chart = ChartBuilder::on(&plot)
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(5)
+            .build_cartesian_2d(0.0..1.1 * hi, 0.0..n as f64)
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .disable_y_axis()
+            .x_desc(value_label)
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(draw_err)?;
+        let color = RGBColor(30, 90, 200);
+        chart
+            .draw_series(bars.iter().enumerate().filter_map(|(k, (_, v))| {
+                let y = (n - 1 - k) as f64;
+                v.map(|v| Rectangle::new([(0.0, y + 0.15), (v.abs(), y + 0.85)], color.filled()))
+            }))
+            .map_err(draw_err)?;
+        // case names aligned with the bars (the plot area starts 10 px below the title band)
+        let top = 10.0;
+        let usable = (h as f64 - 30.0) - top - 35.0 - 10.0;
+        for (k, (name, v)) in bars.iter().enumerate() {
+            let yc = top + usable * (k as f64 + 0.5) / n as f64;
+            let text = match v {
+                Some(x) => format!("{name}  {x:.4}"),
+                None => format!("{name}  – ({missing})"),
+            };
+            labels
+                .draw(&Text::new(
+                    text,
+                    (8, yc as i32 - 6),
+                    ("sans-serif", 12).into_font(),
+                ))
+                .map_err(draw_err)?;
+        }
+        root.present().map_err(draw_err)?;
+    }
+    encode_png(&buf, w, h)
+}
