@@ -17,6 +17,8 @@
 //! | [`rigid_body`] | 2D rigid carriers: free, fixed or prescribed |
 //! | [`capillary_cases`] | the study's scenes: coupling, configs in physical units, observables, output |
 
+pub mod atlas;
+
 pub use adhesion_kinetics;
 pub use capillary_cases;
 pub use ibm_mls;

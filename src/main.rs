@@ -4,8 +4,14 @@
 //! capillary run [SCENE.toml] [--out DIR] [--resume] [--profile] [--threads serial|rayon]
 //! capillary sweep [SWEEP.toml] [--out DIR] [--jobs N]
 //! capillary scenes
-//! capillary info SCENE.toml
+//! capillary info SCENE.toml [--preset draft|default|fine]
+//! capillary atlas [--problem poiseuille|schafer-turek|scene|all] [--quick] [--out DIR] [--docs] [--from-csv F]
 //! ```
+//!
+//! `--preset NAME` (run, info) applies a named set of overrides to the scene before validation
+//! (`capillary::atlas::presets`; values and measured error/cost in docs/accuracy-cost.md). `atlas` runs the
+//! accuracy–cost atlas (`capillary::atlas`): reference problems across the numerical knobs, each run's error and
+//! CPU/wall time, written as a CSV, a Markdown report and Pareto figures.
 //!
 //! Without a command, `capillary` does `capillary run` (so `cargo run --release` runs the default scene).
 //! `run` without a file runs the embedded default scene (a circular cell over a rigid adhering particle,
@@ -44,6 +50,18 @@ enum ThreadsArg {
     Rayon,
 }
 
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ProblemArg {
+    /// Plane Poiseuille (analytic; lbm-core).
+    Poiseuille,
+    /// Schäfer–Turek 2D-1, Re = 20 (published; lbm-core + ibm-mls).
+    SchaferTurek,
+    /// The study's default scene (against its finest setting).
+    Scene,
+    /// All three.
+    All,
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Run one scene (default: the embedded cell over a rigid adhering particle, h/b = 0.25).
@@ -62,6 +80,9 @@ enum Command {
         /// Fluid kernel threads.
         #[arg(long, value_enum)]
         threads: Option<ThreadsArg>,
+        #[arg(long, value_name = "NAME", long_help = capillary::atlas::presets::PRESETS_HELP)]
+        /// Named set of overrides applied before validation: draft, default, fine.
+        preset: Option<String>,
     },
     /// Run a sweep (default: the study's matrix); finished cases are skipped.
     Sweep {
@@ -80,6 +101,35 @@ enum Command {
     Info {
         /// Scene TOML file or registered scene name.
         scene: String,
+        #[arg(long, value_name = "NAME", long_help = capillary::atlas::presets::PRESETS_HELP)]
+        /// Named set of overrides applied before validation: draft, default, fine.
+        preset: Option<String>,
+    },
+    /// Accuracy–cost atlas: reference problems across the numerical knobs (error, CPU and wall time per run).
+    Atlas {
+        /// Which problem(s) to run.
+        #[arg(long, value_enum, default_value = "all")]
+        problem: ProblemArg,
+        /// CI-sized smoke test (coarse ladders, no knob sweeps, short runs; about a minute).
+        #[arg(long)]
+        quick: bool,
+        /// Output directory for atlas.csv, accuracy-cost.md and figures/ (default out/atlas).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write into the documentation instead: docs/accuracy-cost.md, docs/figures/atlas_*.png and
+        /// docs/figures/atlas_runs.csv.
+        #[arg(long)]
+        docs: bool,
+        /// Cases run at once, each single-threaded (default 1; more share memory bandwidth and inflate CPU time
+        /// a little).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Run only these knobs (comma-separated, e.g. `retraction,probe_distance`; default: all).
+        #[arg(long, value_delimiter = ',')]
+        knobs: Vec<String>,
+        /// Do not run: re-render the report and figures from these atlas CSV files (merged).
+        #[arg(long, num_args = 1..)]
+        from_csv: Vec<PathBuf>,
     },
 }
 
@@ -104,14 +154,22 @@ fn load_scene(arg: Option<&str>) -> Result<SceneConfig> {
     }
 }
 
+fn with_preset(cfg: SceneConfig, preset: Option<&str>) -> Result<SceneConfig> {
+    Ok(match preset {
+        Some(p) => capillary::atlas::presets::apply(&cfg, p)?,
+        None => cfg,
+    })
+}
+
 fn cmd_run(
     scene: Option<String>,
     out: Option<PathBuf>,
     resume: bool,
     profile: bool,
     threads: Option<ThreadsArg>,
+    preset: Option<String>,
 ) -> Result<()> {
-    let cfg = load_scene(scene.as_deref())?;
+    let cfg = with_preset(load_scene(scene.as_deref())?, preset.as_deref())?;
     // validate before anything touches the disk
     cfg.validate()?;
     let out_dir = out.unwrap_or_else(|| Path::new("out").join(&cfg.name));
@@ -230,11 +288,93 @@ fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) 
     Ok(())
 }
 
-fn cmd_info(scene: &str) -> Result<()> {
-    let cfg = load_scene(Some(scene))?;
+fn cmd_info(scene: &str, preset: Option<&str>) -> Result<()> {
+    let cfg = with_preset(load_scene(Some(scene))?, preset)?;
     let conv = cfg.validate()?;
     let t = ParameterTable::new(&cfg, &conv)?;
     println!("{}", t.to_markdown());
+    Ok(())
+}
+
+fn cmd_atlas(
+    problem: ProblemArg,
+    quick: bool,
+    out: Option<PathBuf>,
+    docs: bool,
+    jobs: usize,
+    knobs: Vec<String>,
+    from_csv: &[PathBuf],
+) -> Result<()> {
+    use capillary::atlas::{self, AtlasOptions, Problem};
+    let records = if from_csv.is_empty() {
+        let problems = match problem {
+            ProblemArg::Poiseuille => vec![Problem::Poiseuille],
+            ProblemArg::SchaferTurek => vec![Problem::SchaferTurek],
+            ProblemArg::Scene => vec![Problem::Scene],
+            ProblemArg::All => Problem::ALL.to_vec(),
+        };
+        let started = std::time::Instant::now();
+        let on_record = |r: &atlas::Record| {
+            eprintln!(
+                "[{:6.0} s] {:<13} {:<24} {:<22} N={:<4} {} = {:.3e}  cpu {:.2} s  wall {:.2} s  {:.1} MLUPS",
+                started.elapsed().as_secs_f64(),
+                r.problem,
+                r.knob,
+                r.value,
+                r.resolution,
+                r.metric,
+                r.error,
+                r.cpu_s,
+                r.wall_s,
+                r.mlups
+            )
+        };
+        let on_failure = |knob: &str, value: &str, e: &atlas::AtlasError| {
+            eprintln!("skipped {knob} = {value}: {e}")
+        };
+        atlas::run_atlas(
+            &AtlasOptions {
+                problems,
+                quick,
+                jobs,
+                knobs,
+            },
+            &on_record,
+            &on_failure,
+        )?
+    } else {
+        let mut all = Vec::new();
+        for p in from_csv {
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            all.extend(atlas::parse_csv(&text).with_context(|| p.display().to_string())?);
+        }
+        all
+    };
+    let written = if docs {
+        atlas::write_outputs(
+            &records,
+            Path::new("docs/figures/atlas_runs.csv"),
+            Path::new("docs/accuracy-cost.md"),
+            Path::new("docs/figures"),
+            "figures",
+            "figures/atlas_runs.csv",
+        )?
+    } else {
+        let dir = out.unwrap_or_else(|| Path::new("out").join("atlas"));
+        atlas::write_outputs(
+            &records,
+            &dir.join("atlas.csv"),
+            &dir.join("accuracy-cost.md"),
+            &dir.join("figures"),
+            "figures",
+            "atlas.csv",
+        )?
+    };
+    println!("{} runs", records.len());
+    for w in written {
+        println!("wrote {}", w.display());
+    }
     Ok(())
 }
 
@@ -246,6 +386,7 @@ fn main() {
         resume: false,
         profile: false,
         threads: None,
+        preset: None,
     });
     let r = match command {
         Command::Run {
@@ -254,7 +395,8 @@ fn main() {
             resume,
             profile,
             threads,
-        } => cmd_run(scene, out, resume, profile, threads),
+            preset,
+        } => cmd_run(scene, out, resume, profile, threads, preset),
         Command::Sweep { sweep, out, jobs } => cmd_sweep(sweep, out, jobs),
         Command::Scenes => {
             for e in SCENES {
@@ -262,7 +404,16 @@ fn main() {
             }
             Ok(())
         }
-        Command::Info { scene } => cmd_info(&scene),
+        Command::Info { scene, preset } => cmd_info(&scene, preset.as_deref()),
+        Command::Atlas {
+            problem,
+            quick,
+            out,
+            docs,
+            jobs,
+            knobs,
+            from_csv,
+        } => cmd_atlas(problem, quick, out, docs, jobs, knobs, &from_csv),
     };
     if let Err(e) = r {
         eprintln!("error: {e:#}");

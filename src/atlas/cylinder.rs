@@ -1,0 +1,320 @@
+//! Schäfer & Turek (1996) benchmark 2D-1, Re = 20 (physics.md §9.3): lbm-core + ibm-mls with a fixed,
+//! direct-forced cylinder.
+//!
+//! Set-up in lattice units (as `crates/ibm-mls/tests/schafer_turek.rs`): D = N_D, channel 22 N_D × 4.1 N_D
+//! (on-node walls), cylinder centre (2 N_D, 2 N_D), Zou–He parabolic inlet `u_max`, Zou–He pressure outlet ρ = 1,
+//! Zou–He no-slip walls, ν = U_mean D/20 (`U_mean = 2u_max/3`), Guo forcing. Each step: clear the force,
+//! macroscopic fields (unforced u*), `Ibm::couple` (half-shift direct forcing), collide and stream. Runs to
+//! `t U_mean/D =` [`CylinderSetting::t_conv`] (40 in the full atlas: within about 0.5 % of the converged C_D at
+//! N_D = 30, as measured by ibm-mls's test) from the undisturbed parabola.
+//!
+//! Outputs: C_D and C_L `= 2F/(ρU_mean²D)` by the study's normal probes (1.2 Δx outside the markers, force-shifted
+//! velocity) and by the direct-forcing reaction, and Δp `= p(0.15, 0.2) − p(0.25, 0.2)` probed 1.2 Δx outside the
+//! front and rear points, converted to the benchmark's units by `(0.3/u_max)²`. Reference: C_D 5.57–5.59,
+//! C_L 0.0104–0.0110, Δp 0.1172–0.1176 (Schäfer & Turek 1996); errors are relative to the mid-range values
+//! 5.58, 0.0107, 0.1174.
+
+use super::clock::Stopwatch;
+use super::{AtlasError, Collide, Record};
+use ibm_mls::{
+    DirectForcingScheme, GridForceMut, GridShape, GridView, Ibm, IbmConfig, Kernel, MarkerSet,
+    MlsCubic, MlsExponential, Peskin4, ProbeIntegration, ProbeParams, Pt2, Roma3, Spreading, Vec2,
+    chain_elements, circle_vertices, probe_loads_into, sample,
+};
+use lbm_core::boundary::{Edge, ZouHePressure, ZouHeVelocity, ZouHeWall};
+use lbm_core::{Bgk, Collision, Guo, Lattice, Solver, Threads, Trt};
+
+/// Mid-range reference drag coefficient (Schäfer & Turek 1996: 5.57–5.59).
+pub const CD_REF: f64 = 5.58;
+/// Mid-range reference lift coefficient (Schäfer & Turek 1996: 0.0104–0.0110).
+pub const CL_REF: f64 = 0.0107;
+/// Mid-range reference pressure difference (Schäfer & Turek 1996: 0.1172–0.1176).
+pub const DP_REF: f64 = 0.1174;
+
+/// Immersed-boundary kernel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KernelKind {
+    /// MLS, exponential weight (α = 0.3, r_w = 1.5 Δx): the workspace default.
+    MlsExponential,
+    /// MLS, cubic-spline weight (r_w = 1.6 Δx).
+    MlsCubicSpline,
+    /// Roma, Grotberg & Peskin (1999) 3-point function.
+    Roma3,
+    /// Peskin (2002) 4-point function.
+    Peskin4,
+}
+
+impl KernelKind {
+    /// Name used in the CSV (the SceneConfig spelling).
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelKind::MlsExponential => "mls_exponential",
+            KernelKind::MlsCubicSpline => "mls_cubic_spline",
+            KernelKind::Roma3 => "roma3",
+            KernelKind::Peskin4 => "peskin4",
+        }
+    }
+    /// All four kernels.
+    pub const ALL: [KernelKind; 4] = [
+        KernelKind::MlsExponential,
+        KernelKind::MlsCubicSpline,
+        KernelKind::Roma3,
+        KernelKind::Peskin4,
+    ];
+}
+
+/// Which load method gives the atlas's primary C_D error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoadMethod {
+    /// The study's normal probes (physics.md §5.6).
+    Probe,
+    /// Sum of the direct-forcing reactions.
+    Reaction,
+}
+
+/// One Schäfer–Turek setting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderSetting {
+    /// Lattice spacings per diameter N_D.
+    pub n_d: usize,
+    /// Inlet centre-line velocity \[lu\]; sets τ = 3 U_mean D/20 + ½ at Re = 20.
+    pub u_max: f64,
+    /// BGK or TRT.
+    pub collision: Collide,
+    /// IB kernel (interpolation, spreading and probes).
+    pub kernel: KernelKind,
+    /// Multi-direct forcing iterations.
+    pub iterations: usize,
+    /// Marker spacing over Δx (markers = round(π D/spacing)).
+    pub marker_spacing: f64,
+    /// Plain or ε spreading.
+    pub spreading: Spreading,
+    /// Run length in `t U_mean/D`.
+    pub t_conv: f64,
+    /// Marker retraction r_d \[Δx\] inside the true surface (Breugem 2012; ibm-mls `MarkerSet::fixed_retracted`);
+    /// probes stay on the true surface. 0: markers on the surface.
+    pub retraction: f64,
+    /// Normal-probe distance \[Δx\] (the study's 1.2).
+    pub probe_distance: f64,
+    /// Probe integration: the study's element rule (false) or the probe contour with the momentum flux (true).
+    pub probe_contour: bool,
+}
+
+impl Default for CylinderSetting {
+    /// The base of the atlas: N_D = 20, u_max = 0.1 (τ = 0.7), BGK, MLS exponential, 3 iterations, markers 1 Δx
+    /// apart on the surface (no retraction), plain spreading, probes at 1.2 Δx with the element rule, t U_mean/D = 40.
+    fn default() -> Self {
+        Self {
+            n_d: 20,
+            u_max: 0.1,
+            collision: Collide::Bgk,
+            kernel: KernelKind::MlsExponential,
+            iterations: 3,
+            marker_spacing: 1.0,
+            spreading: Spreading::Plain,
+            t_conv: 40.0,
+            retraction: 0.0,
+            probe_distance: 1.2,
+            probe_contour: false,
+        }
+    }
+}
+
+fn lbm(e: lbm_core::LbmError) -> AtlasError {
+    AtlasError::Physics(format!("lbm-core: {e}"))
+}
+fn ibm(e: ibm_mls::IbmError) -> AtlasError {
+    AtlasError::Physics(format!("ibm-mls: {e}"))
+}
+
+/// Raw outcome of a Schäfer–Turek run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CylinderOutcome {
+    /// C_D by probes.
+    pub cd_probe: f64,
+    /// C_L by probes.
+    pub cl_probe: f64,
+    /// C_D by the reaction.
+    pub cd_reaction: f64,
+    /// C_L by the reaction.
+    pub cl_reaction: f64,
+    /// Δp probed 1.2 Δx outside the front and rear points (benchmark units).
+    pub dp_probe: f64,
+    /// Steady max slip over U_mean.
+    pub max_slip: f64,
+}
+
+/// Runs one setting; the record's primary error is the C_D error of `method`.
+///
+/// # Errors
+/// [`AtlasError::Physics`] if lbm-core or ibm-mls rejects the setting or the run goes non-finite.
+pub fn run(
+    s: &CylinderSetting,
+    method: LoadMethod,
+) -> Result<(Record, CylinderOutcome), AtlasError> {
+    let u_mean = 2.0 * s.u_max / 3.0;
+    let nu = u_mean * s.n_d as f64 / 20.0;
+    let tau = 3.0 * nu + 0.5;
+    match s.collision {
+        Collide::Bgk => with_collision(Bgk::new(tau).map_err(lbm)?, s, method),
+        Collide::Trt => with_collision(Trt::with_tau(tau).map_err(lbm)?, s, method),
+    }
+}
+
+fn with_collision<C: Collision>(
+    c: C,
+    s: &CylinderSetting,
+    m: LoadMethod,
+) -> Result<(Record, CylinderOutcome), AtlasError> {
+    match s.kernel {
+        KernelKind::MlsExponential => run_with(c, MlsExponential::default(), s, m),
+        KernelKind::MlsCubicSpline => run_with(c, MlsCubic::default(), s, m),
+        KernelKind::Roma3 => run_with(c, Roma3, s, m),
+        KernelKind::Peskin4 => run_with(c, Peskin4, s, m),
+    }
+}
+
+fn run_with<C: Collision, K: Kernel>(
+    c: C,
+    kernel: K,
+    s: &CylinderSetting,
+    method: LoadMethod,
+) -> Result<(Record, CylinderOutcome), AtlasError> {
+    let sw = Stopwatch::start();
+    let n_d = s.n_d;
+    let d = n_d as f64;
+    let (nx, ny) = (22 * n_d + 1, 41 * n_d / 10 + 1);
+    let h = (ny - 1) as f64;
+    let u_max = s.u_max;
+    let u_mean = 2.0 * u_max / 3.0;
+    let nu = c.viscosity();
+    let lat = Lattice::channel(nx, ny, false);
+    let mut sol = Solver::new(lat, c, Guo)
+        .map_err(lbm)?
+        .with_threads(Threads::Serial);
+    sol.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+        .map_err(lbm)?;
+    sol.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))
+        .map_err(lbm)?;
+    sol.add_boundary(Box::new(ZouHeVelocity::parabolic(Edge::West, u_max, &lat)))
+        .map_err(lbm)?;
+    sol.add_boundary(Box::new(ZouHePressure::new(Edge::East, 1.0)))
+        .map_err(lbm)?;
+    sol.initialize_equilibrium(|_, j| {
+        let y = j as f64;
+        (1.0, Vec2::new(4.0 * u_max * y * (h - y) / (h * h), 0.0))
+    })
+    .map_err(lbm)?;
+    let shape = GridShape {
+        nx,
+        ny,
+        periodic_x: false,
+        periodic_y: false,
+    };
+    let centre = Pt2::new(2.0 * d, 2.0 * d);
+    let n_markers = ((std::f64::consts::PI * d / s.marker_spacing).round() as usize).max(8);
+    let verts = circle_vertices(centre, d / 2.0, n_markers, 0.0);
+    let elements = chain_elements(&verts).map_err(ibm)?;
+    let mut body = MarkerSet::fixed_retracted(&verts, s.retraction).map_err(ibm)?;
+    let mut ib = Ibm::new(
+        kernel,
+        IbmConfig {
+            iterations: s.iterations,
+            spreading: s.spreading,
+            scheme: DirectForcingScheme::HalfShift,
+        },
+    )
+    .map_err(ibm)?;
+    let params = ProbeParams {
+        distance: s.probe_distance,
+        integration: if s.probe_contour {
+            ProbeIntegration::ProbeContour
+        } else {
+            ProbeIntegration::Element
+        },
+        ..ProbeParams::new(nu).map_err(ibm)?
+    };
+    let mut loads = vec![Default::default(); elements.len()];
+    let scale = 2.0 / (u_mean * u_mean * d);
+    let steps = (s.t_conv * d / u_mean).ceil() as u64;
+    let mut max_slip = 0.0;
+    let mut coupled = |sol: &mut Solver<C, Guo>, body: &mut MarkerSet| -> Result<f64, AtlasError> {
+        sol.clear_body_force();
+        sol.compute_macroscopic();
+        let (rho, u, force) = sol.coupling_fields();
+        let grid = GridView { shape, rho, u };
+        Ok(ib
+            .couple(&mut [body], &grid, &mut GridForceMut { shape, force })
+            .map_err(ibm)?
+            .max_slip)
+    };
+    for n in 0..steps {
+        max_slip = coupled(&mut sol, &mut body)?;
+        sol.step().map_err(lbm)?;
+        if n % 1000 == 999 {
+            sol.check().map_err(lbm)?;
+        }
+    }
+    coupled(&mut sol, &mut body)?;
+    let reaction: Vec2 = body.reactions.iter().sum();
+    sol.compute_macroscopic();
+    let grid = GridView {
+        shape,
+        rho: sol.density(),
+        u: sol.velocity(),
+    };
+    let probe = probe_loads_into(&kernel, &grid, &elements, None, &params, centre, &mut loads)
+        .map_err(ibm)?;
+    let p = |x: f64| -> Result<f64, AtlasError> {
+        Ok(sample(&kernel, &grid, 0, Pt2::new(x, 2.0 * d))
+            .map_err(ibm)?
+            .pressure)
+    };
+    let phys = (0.3 / u_max) * (0.3 / u_max);
+    let o = CylinderOutcome {
+        cd_probe: probe.force.x * scale,
+        cl_probe: probe.force.y * scale,
+        cd_reaction: reaction.x * scale,
+        cl_reaction: reaction.y * scale,
+        dp_probe: (p(1.5 * d - params.distance)? - p(2.5 * d + params.distance)?) * phys,
+        max_slip: max_slip / u_mean,
+    };
+    let el = sw.elapsed();
+    let vals = [
+        o.cd_probe,
+        o.cl_probe,
+        o.cd_reaction,
+        o.cl_reaction,
+        o.dp_probe,
+    ];
+    if vals.iter().any(|v| !v.is_finite()) {
+        return Err(AtlasError::Physics(format!(
+            "Schäfer–Turek N_D = {n_d}: non-finite loads {vals:?}"
+        )));
+    }
+    let rel = |x: f64, r: f64| (x - r).abs() / r;
+    let (cd, cl) = match method {
+        LoadMethod::Probe => (o.cd_probe, o.cl_probe),
+        LoadMethod::Reaction => (o.cd_reaction, o.cl_reaction),
+    };
+    let rec = Record::new(
+        "schafer_turek",
+        n_d,
+        "cd_rel_err",
+        rel(cd, CD_REF),
+        el,
+        steps,
+        lat.len(),
+    )
+    .with("cl_rel_err", rel(cl, CL_REF))
+    .with("dp_rel_err", rel(o.dp_probe, DP_REF))
+    .with("cd_probe", o.cd_probe)
+    .with("cl_probe", o.cl_probe)
+    .with("cd_reaction", o.cd_reaction)
+    .with("cl_reaction", o.cl_reaction)
+    .with("dp_probe", o.dp_probe)
+    .with("max_slip_over_u_mean", o.max_slip)
+    .with("tau", c.tau())
+    .with("markers", n_markers as f64);
+    Ok((rec, o))
+}
