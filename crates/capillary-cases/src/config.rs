@@ -361,10 +361,10 @@ impl ParticleConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BondGeometryKind {
-    /// Spring from the receptor anchored at formation to the ligand (default).
-    #[default]
+    /// Spring from the receptor anchored at formation to the ligand.
     Anchored,
-    /// The study's eq. 13 read literally: wall-normal length and force.
+    /// The study's eq. 13 read literally: wall-normal length and force (default).
+    #[default]
     WallNormal,
 }
 
@@ -405,12 +405,14 @@ pub struct AdhesionConfig {
     pub rate_law: RateLawKind,
     /// Bell reactive compliance `γ` \[m\]; default 0.5·10⁻⁹ \[assumption\] (Bell only).
     pub phys_gamma: f64,
-    /// Bond geometry: `anchored` (default) or `wall_normal`. `wall_normal` is the study's eq. 13 read literally
+    /// Bond geometry: `wall_normal` (default) or `anchored`. `wall_normal` is the study's eq. 13 read literally
     /// (physics.md §6.4): length = the ligand's gap to the wall, force along the wall normal, so a bonded particle
     /// slides along the wall without stretching its bonds (measured: the rigid adhering particle slides 0.34 H by
     /// t·u_max/H = 5 with all bonds intact). `anchored` ties each bond to the receptor under the ligand at formation
     /// (Hammer & Apte 1992 adhesive dynamics): length `|x_l − x_r|`, force along the bond, so sliding stretches
-    /// bonds and raises their rupture rate \[assumption: the study calls `y_l` the bond length\].
+    /// bonds and raises their rupture rate \[assumption: the study calls `y_l` the bond length\]. Measured at
+    /// N_H = 30: `anchored` pulls the rigid particle (gap 0.05Δx) into the wall at t·u_max/H ≈ 0.28 (a typed
+    /// contact error at step 14 983), because a tangentially stretched bond has a wall-ward component; hence not the default.
     pub bond_geometry: BondGeometryKind,
 }
 
@@ -428,7 +430,7 @@ impl Default for AdhesionConfig {
             phys_kbt: 4.28e-21,
             rate_law: RateLawKind::Dembo,
             phys_gamma: 0.5e-9,
-            bond_geometry: BondGeometryKind::Anchored,
+            bond_geometry: BondGeometryKind::WallNormal,
         }
     }
 }
