@@ -277,6 +277,11 @@ fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) 
     };
     let results = run_sweep(&cases, &root, jobs, &on_case);
     bar.finish_and_clear();
+    capillary_cases::run::write_sweep_overview(&root, &results)?;
+    println!(
+        "overview: {} (overview.csv, overview_*.png)",
+        root.display()
+    );
     let failed = results
         .iter()
         .filter(|(_, o)| matches!(o, CaseOutcome::Failed(_)))
