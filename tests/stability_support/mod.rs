@@ -174,7 +174,7 @@ fn scene_invariants(s: &mut Scene, mass0: f64, area0: f64) -> Result<(f64, f64),
                 a / area0
             ));
         }
-        if !(a > 0.0) {
+        if a.is_nan() || a <= 0.0 {
             return Err(format!("cell area {a} not positive (inverted membrane)"));
         }
     }
@@ -313,7 +313,7 @@ pub fn cavity_outcome(tau: f64, mach: f64, n: usize, steps: u64) -> Outcome {
                         });
                     }
                     let m = (s.mass() / mass0 - 1.0).abs();
-                    if !(m < 1e-2) {
+                    if m.is_nan() || m >= 1e-2 {
                         return Ok(Outcome::Garbage {
                             step: k,
                             what: format!("mass changed by {m:e}"),
