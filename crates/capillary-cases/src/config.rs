@@ -212,7 +212,7 @@ pub struct CellConfig {
     pub area_penalty: f64,
     /// Body over fluid density \[–\]; seed 1 (neutrally buoyant).
     pub density_ratio: f64,
-    /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 0.5 \[assumption: at 1Δx the cell
+    /// Target element length over `Δx` \[–\]; accepted 0.25–1.75, default 0.5 \[assumption: at 1Δx the cell
     /// buckles at the marker scale (two elements cross) while squeezing past the particle, t·u_max/H ≈ 2.9\].
     pub marker_spacing: f64,
     /// Relaxation time in `t u_max/H` for the bullet/parachute pre-run \[–\]; default 2 \[assumption\].
@@ -306,8 +306,8 @@ pub struct ParticleConfig {
     pub min_wall_gap: f64,
     /// Area-penalty coefficient `k_a` of a soft particle \[–\]; default 1.
     pub area_penalty: f64,
-    /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 0.5 \[assumption: at 1Δx the soft
-    /// particle's corners fold within t·u_max/H ≈ 0.3\].
+    /// Target element length over `Δx` \[–\]; accepted 0.25–2, default 0.5. Soft particles: 1Δx in the registered
+    /// scenes (at 0.5Δx the bending modes are too stiff for the explicit coupling, crate README) \[assumption\].
     pub marker_spacing: f64,
 }
 
@@ -968,8 +968,8 @@ impl SceneConfig {
         check(
             "cell.marker_spacing",
             cell.marker_spacing,
-            (0.25..=2.0).contains(&cell.marker_spacing),
-            "in [0.25, 2] lattice spacings",
+            (0.25..=1.75).contains(&cell.marker_spacing),
+            "in [0.25, 1.75] lattice spacings (at 2Δx the cell leaks: A/A0 = 0.916 by step 900, docs/stability.md)",
         )?;
         check(
             "cell.relax_time",
@@ -1000,6 +1000,17 @@ impl SceneConfig {
             p.phys_gap > 0.0,
             "must be > 0 m: a particle touching or overlapping the wall (gap <= 0) is not allowed",
         )?;
+        let wall_range = self.contact.phys_particle_wall_range;
+        if p.phys_gap < wall_range {
+            return Err(CasesError::range(
+                "particle.phys_gap",
+                p.phys_gap,
+                format!(
+                    ">= contact.phys_particle_wall_range = {wall_range:e} m (inside it the wall repulsion ∝ d^(-5/2) \
+                     launches the particle: a 1 nm gap throws a rigid particle 71Δx in one step, docs/stability.md)"
+                ),
+            ));
+        }
         let ph = p.phys_height();
         if p.phys_gap + p.lift(dx) + ph >= h - dx {
             return Err(CasesError::range(

@@ -140,6 +140,16 @@ pub fn ligand_count(cfg: &SceneConfig, conv: &UnitConverter) -> usize {
     };
     (cfg.adhesion_or_default().ligand_density * base_elems).round() as usize
 }
+/// Scene limit on `1/(τ − ½)` (τ ≥ 0.6): the Zou–He channel is unstable at τ ≤ 0.55 (measured, docs/stability.md).
+pub const SCENE_INV_TAU_LIMIT: f64 = 10.0 + 1e-9; // τ = 0.6 itself is accepted (rounding slack)
+/// Limit on the developed Poiseuille density drop `24ν u_max L/H²` (lattice units) \[–\].
+pub const DENSITY_DROP_LIMIT: f64 = 0.05;
+/// Limit on the membrane stiffness `K_s = ν u_max/Ca` in lattice units under the explicit coupling (measured
+/// unstable from 0.35, stable at 0.17; docs/stability.md).
+pub const EXPLICIT_KS_LIMIT: f64 = 0.2;
+/// Limit on the area-penalty stiffness `K_a = k_a p_ref P/A` in lattice units under the explicit coupling
+/// (measured stable at 0.9, unstable at 1.8).
+pub const EXPLICIT_KA_LIMIT: f64 = 1.0;
 
 /// Stability numbers of a configuration (lattice Mach, τ margin, membrane spring–mass numbers, kinetic step
 /// probabilities, bond spring–mass number).
@@ -164,12 +174,73 @@ pub fn stability_numbers(
             name: "1/(τ − ½)",
             field: "lattice.tau",
             value: 1.0 / (conv.tau() - 0.5),
-            limit: 50.0,
-            reason: "BGK becomes unstable as τ → ½ (τ ≥ 0.52)",
-            remedy: "raise lattice.tau",
+            limit: SCENE_INV_TAU_LIMIT,
+            reason: "the Zou–He channel blows up for τ <= 0.55 (measured, docs/stability.md); τ >= 0.6",
+            remedy: "raise lattice.tau (with lattice.simulated_re fixed this lowers the steps too)",
+            enforced: true,
+        },
+        StabilityNumber {
+            name: "Poiseuille density drop 24ν u_max L/H²",
+            field: "lattice.tau",
+            value: 24.0 * conv.nu() * conv.u_max() * cfg.channel.length_ratio / conv.n_h() as f64,
+            limit: DENSITY_DROP_LIMIT,
+            reason: "a larger drop makes the channel compressible (τ = 5, N_H = 16: 0.21, pressure drop +27 %, \
+                     mass +2.5 %, measured)",
+            remedy: "lower lattice.tau or lattice.simulated_re, or raise lattice.n_h",
             enforced: true,
         },
     ];
+    let explicit =
+        cfg.ibm.membrane_coupling == crate::coupling::membrane::MembraneCoupling::ExplicitForce;
+    let membranes = cfg
+        .cell
+        .as_ref()
+        .map(|c| {
+            (
+                "cell.ca",
+                "cell.area_penalty",
+                c.ca,
+                c.area_penalty,
+                cell_estimate(cfg, conv),
+            )
+        })
+        .into_iter()
+        .chain(cfg.particle.as_ref().and_then(|p| {
+            (p.mechanics == ParticleMechanics::Soft).then(|| {
+                (
+                    "particle.ca",
+                    "particle.area_penalty",
+                    p.ca,
+                    p.area_penalty,
+                    particle_estimate(cfg, conv),
+                )
+            })
+        }));
+    for (ca_field, ka_field, ca, k_a, est) in membranes {
+        if !explicit {
+            break;
+        }
+        out.push(StabilityNumber {
+            name: "explicit membrane stiffness K_s = ν u_max/Ca (lu)",
+            field: ca_field,
+            value: conv.membrane_stiffness_from_ca(ca)?,
+            limit: EXPLICIT_KS_LIMIT,
+            reason: "explicit force coupling is unstable for K_s >= 0.35 at τ = 0.6–2 (measured, docs/stability.md)",
+            remedy: "raise the Ca, or lower lattice.simulated_re or lattice.tau",
+            enforced: true,
+        });
+        if let Some(est) = est {
+            out.push(StabilityNumber {
+                name: "explicit area stiffness K_a = k_a p_ref P/A (lu)",
+                field: ka_field,
+                value: k_a * crate::scene::P_REF * est.perimeter / est.area,
+                limit: EXPLICIT_KA_LIMIT,
+                reason: "cell alone at N_H = 16: K_a = 0.9 (k_a = 10) stable, 1.8 (k_a = 20) diverges (measured)",
+                remedy: "lower the area penalty, or raise lattice.n_h",
+                enforced: true,
+            });
+        }
+    }
     if let (Some(c), Some(est)) = (cfg.cell.as_ref(), cell_estimate(cfg, conv)) {
         let ks = conv.membrane_stiffness_from_ca(c.ca)?;
         let k_edge = ks / est.ds;

@@ -20,7 +20,7 @@ fn run(c: &SceneConfig) -> (f64, Vec<f64>, Vec<f64>) {
     let (mut dp, mut r, mut nl) = (0.0f64, Vec::new(), Vec::new());
     while s.t_star() < c.run.t_end {
         s.step().unwrap_or_else(|e| panic!("{}: {e}", c.name));
-        if s.steps() % 200 == 0 {
+        if s.steps().is_multiple_of(200) {
             let x = s.sample();
             if let Some(d) = x.delta_p {
                 dp = dp.max(d);

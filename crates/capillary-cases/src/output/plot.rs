@@ -214,77 +214,6 @@ pub fn write_png(path: &Path, bytes: &[u8]) -> Result<(), CasesError> {
     write_atomic(path, bytes)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::observables::Sample;
-
-    fn decode(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
-        let dec = png::Decoder::new(std::io::Cursor::new(bytes));
-        let mut r = dec.read_info().unwrap();
-        let mut buf = vec![0; r.output_buffer_size().unwrap()];
-        let info = r.next_frame(&mut buf).unwrap();
-        buf.truncate(info.buffer_size());
-        (info.width, info.height, buf)
-    }
-
-    #[test]
-    fn time_series_figure_is_a_valid_png_with_ink() {
-        let mut ts = TimeSeries::default();
-        for k in 0..50 {
-            let t = k as f64 * 0.1;
-            ts.push(Sample {
-                step: k,
-                t_star: t,
-                delta_p: Some(0.03 * (1.0 - (-t).exp())),
-                r_over_h: Some(1.1 - 0.1 * t),
-                n_l: None,
-                cell_center: None,
-                particle_center: None,
-            });
-        }
-        let bytes = time_series_png(&ts, "test").unwrap();
-        let (w, h, px) = decode(&bytes);
-        assert_eq!((w, h), (900, 900));
-        // red δp curve and blue r curve present (pure-colour pixels)
-        let has = |c: [u8; 3]| px.chunks(3).any(|p| p == c);
-        assert!(has([200, 30, 30]), "δp series drawn");
-        assert!(has([30, 90, 200]), "r series drawn");
-        // some dark text pixels (labels rendered with the vendored font)
-        assert!(
-            px.chunks(3)
-                .filter(|p| p[0] < 60 && p[1] < 60 && p[2] < 60)
-                .count()
-                > 500
-        );
-    }
-
-    #[test]
-    fn shapes_figure_draws_walls_and_outlines() {
-        let circle: Vec<Pt2> = (0..40)
-            .map(|i| {
-                let t = i as f64 / 40.0 * std::f64::consts::TAU;
-                Pt2::new(0.67 + 0.45 * t.cos(), 0.5 + 0.45 * t.sin())
-            })
-            .collect();
-        let snaps = [
-            ShapeSnapshot {
-                t_star: 0.0,
-                outlines: vec![circle.clone()],
-            },
-            ShapeSnapshot {
-                t_star: 1.0,
-                outlines: vec![circle],
-            },
-        ];
-        let bytes = shapes_png(&snaps, 10.0, "shapes").unwrap();
-        let (w, h, px) = decode(&bytes);
-        assert_eq!((w, h), (1400, 50 + 2 * 170));
-        assert!(px.chunks(3).any(|p| p == [200, 30, 30]), "outline drawn");
-        assert!(encode_png(&px[..10], 2, 2).is_err());
-    }
-}
-
 /// One bar of a sweep overview: case name and value (`None`: no value, e.g. the case failed or never detached).
 pub type OverviewBar = (String, Option<f64>);
 
@@ -357,4 +286,75 @@ pub fn overview_png(
         root.present().map_err(draw_err)?;
     }
     encode_png(&buf, w, h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observables::Sample;
+
+    fn decode(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
+        let dec = png::Decoder::new(std::io::Cursor::new(bytes));
+        let mut r = dec.read_info().unwrap();
+        let mut buf = vec![0; r.output_buffer_size().unwrap()];
+        let info = r.next_frame(&mut buf).unwrap();
+        buf.truncate(info.buffer_size());
+        (info.width, info.height, buf)
+    }
+
+    #[test]
+    fn time_series_figure_is_a_valid_png_with_ink() {
+        let mut ts = TimeSeries::default();
+        for k in 0..50 {
+            let t = k as f64 * 0.1;
+            ts.push(Sample {
+                step: k,
+                t_star: t,
+                delta_p: Some(0.03 * (1.0 - (-t).exp())),
+                r_over_h: Some(1.1 - 0.1 * t),
+                n_l: None,
+                cell_center: None,
+                particle_center: None,
+            });
+        }
+        let bytes = time_series_png(&ts, "test").unwrap();
+        let (w, h, px) = decode(&bytes);
+        assert_eq!((w, h), (900, 900));
+        // red δp curve and blue r curve present (pure-colour pixels)
+        let has = |c: [u8; 3]| px.chunks(3).any(|p| p == c);
+        assert!(has([200, 30, 30]), "δp series drawn");
+        assert!(has([30, 90, 200]), "r series drawn");
+        // some dark text pixels (labels rendered with the vendored font)
+        assert!(
+            px.chunks(3)
+                .filter(|p| p[0] < 60 && p[1] < 60 && p[2] < 60)
+                .count()
+                > 500
+        );
+    }
+
+    #[test]
+    fn shapes_figure_draws_walls_and_outlines() {
+        let circle: Vec<Pt2> = (0..40)
+            .map(|i| {
+                let t = i as f64 / 40.0 * std::f64::consts::TAU;
+                Pt2::new(0.67 + 0.45 * t.cos(), 0.5 + 0.45 * t.sin())
+            })
+            .collect();
+        let snaps = [
+            ShapeSnapshot {
+                t_star: 0.0,
+                outlines: vec![circle.clone()],
+            },
+            ShapeSnapshot {
+                t_star: 1.0,
+                outlines: vec![circle],
+            },
+        ];
+        let bytes = shapes_png(&snaps, 10.0, "shapes").unwrap();
+        let (w, h, px) = decode(&bytes);
+        assert_eq!((w, h), (1400, 50 + 2 * 170));
+        assert!(px.chunks(3).any(|p| p == [200, 30, 30]), "outline drawn");
+        assert!(encode_png(&px[..10], 2, 2).is_err());
+    }
 }
