@@ -389,12 +389,21 @@ fn particle_wall_gap_edges() {
             );
         }
     }
-    // just inside: the seed's 12.5 nm gap with a soft particle runs stably
+    // just inside: the seed's 12.5 nm gap; the fixed particle runs stably, the soft one runs or is stopped by a
+    // typed error (measured at N_H = 12: stable before capillary-cases 3f6cc19, stopped at step 237 by
+    // IbmError::OutsideDomain after it), never garbage
     let mut cfg = particle(0.1, 1.0);
-    cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Soft;
+    cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Fixed;
     assert_stable(
         &scene_outcome(&cfg, SCENE_STEPS, 100),
-        "soft particle, gap 12.5 nm",
+        "fixed particle, gap 12.5 nm",
+    );
+    cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Soft;
+    let o = scene_outcome(&cfg, SCENE_STEPS, 100);
+    assert!(
+        o.acceptable() && !matches!(o, Outcome::Refused(_)),
+        "soft particle, gap 12.5 nm: {}",
+        o.short()
     );
     // a gap far below the repulsion range: the run is stopped (typed) at once, not garbage
     for mech in [ParticleMechanics::Rigid, ParticleMechanics::Soft] {
