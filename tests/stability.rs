@@ -4,8 +4,8 @@
 //!
 //! One test per edge of each map of `docs/stability.md` (one setting just inside runs, one just outside is refused
 //! or stopped with the right error), the one-parameter sweeps, and the long runs (10⁶ steps in CI, 10⁷ ignored).
-//! Settings that the sweep showed to produce silent garbage, in crates this test does not own, are kept as
-//! `#[ignore = "gap: ..."]` tests stating the check that is missing. The harness is shared with
+//! Settings that the sweep showed to produce silent garbage (or a late, unnamed error) in capillary-cases are kept
+//! as regression tests of the checks capillary-cases added for them (commit 53eb8d0), named `gap_*`. The harness is shared with
 //! `examples/stability_map.rs`, which draws the maps.
 
 mod stability_support;
@@ -181,13 +181,12 @@ fn ca_upper_edge_inside_runs_outside_is_refused() {
 }
 
 #[test]
-fn ca_lower_edge_seed_value_runs_stiffer_is_stopped_or_refused() {
-    // inside: the seed's Ca = 1e-3 (k_s = 0.17 lu) holds its area to 5 %
+fn ca_lower_edge_seed_value_runs_stiffer_is_refused_naming_ca() {
+    // inside: the seed's Ca = 1e-3 (K_s = ν u_max/Ca = 0.174 lu <= 0.2) holds its area to 5 %
     assert_stable(&cell(1.0, 1e-3), "cell Ca = 1e-3, τ = 1");
-    // outside: Ca = 1e-4 (k_s = 1.7 lu) is explicit-coupling unstable: stopped by a typed error (measured: the IBM
-    // finds the fluid density non-finite at step 139); Ca = 1e-6 is refused by the membrane's sub-step limit
-    assert_stopped(&cell(1.0, 1e-4), "cell Ca = 1e-4, τ = 1");
-    assert_refused(&cell(1.0, 1e-6), "sub-steps", "cell Ca = 1e-6, τ = 1");
+    // just outside: Ca = 8e-4 (K_s = 0.217 > 0.2, the explicit-coupling bound of capillary-cases) is refused
+    assert_refused(&cell(1.0, 8e-4), "cell.ca", "cell Ca = 8e-4, τ = 1");
+    assert_refused(&cell(1.0, 1e-6), "cell.ca", "cell Ca = 1e-6, τ = 1");
 }
 
 #[test]
@@ -200,13 +199,13 @@ fn scene_tau_edges_inside_runs_outside_is_refused() {
         "cell τ = 0.51 (1/(τ − ½) > 50)",
     );
     assert_refused(&cell(20.5, 1e-3), "lattice.tau", "cell τ = 20.5");
-    // τ = 20 passes the config range but its developed channel needs ρ_in = 4.96: refused by lbm-core's band
-    assert_refused(&cell(20.0, 1e-3), "deviates from rho0", "cell τ = 20");
+    // τ = 20 passes the τ range but its developed channel needs ρ_in = 4.96: refused by the Poiseuille density
+    // drop bound (24νu_max L/H² <= 0.05) naming lattice.tau
+    assert_refused(&cell(20.0, 1e-3), "lattice.tau", "cell τ = 20");
 }
 
 #[test]
-#[ignore = "gap: capillary-cases accepts τ ∈ [0.52, 0.55] (1/(τ − ½) <= 50) but the Zou–He channel of N_H = 16 \
-            blows up by step 140–500 with or without a cell; should be refused naming lattice.tau (reported)"]
+/// Gap found by the sweep, closed by capillary-cases 53eb8d0 (before it, capillary-cases accepted τ ∈ [0.52, 0.55] (1/(τ − ½) <= 50) but the Zou–He channel of N_H = 16 blows up by step 140–500 with or without a cell); now refused naming lattice.tau
 fn gap_scene_tau_near_half_should_be_refused() {
     for tau in [0.52, 0.55] {
         assert_refused(&cell(tau, 1e-3), "lattice.tau", &format!("cell τ = {tau}"));
@@ -214,8 +213,7 @@ fn gap_scene_tau_near_half_should_be_refused() {
 }
 
 #[test]
-#[ignore = "gap: capillary-cases accepts Ca with K_s,lu = ν u_max/Ca above the explicit-coupling bound (measured \
-            unstable for K_s,lu >= 0.35 at τ = 0.6–2); should be refused naming cell.ca (reported)"]
+/// Gap found by the sweep, closed by capillary-cases 53eb8d0 (before it, capillary-cases accepted Ca with K_s,lu = ν u_max/Ca above the explicit-coupling bound (measured unstable for K_s,lu >= 0.35 at τ = 0.6–2)); now refused naming cell.ca
 fn gap_stiff_membrane_should_be_refused_naming_ca() {
     for (tau, ca) in [(1.0, 1e-4), (2.0, 1e-3), (0.6, 1e-5)] {
         assert_refused(
@@ -227,9 +225,7 @@ fn gap_stiff_membrane_should_be_refused_naming_ca() {
 }
 
 #[test]
-#[ignore = "gap: capillary-cases accepts τ = 5 at N_H = 16, Re 0.1, where the Poiseuille density drop \
-            24νu_max L/H² = 0.21 gives a 27 % error in the pressure drop and the cell (Ca = 0.01) loses 5.5 % of its \
-            area by step 700; should be refused naming lattice.tau (reported)"]
+/// Gap found by the sweep, closed by capillary-cases 53eb8d0 (before it, capillary-cases accepted τ = 5 at N_H = 16, Re 0.1, where the Poiseuille density drop 24νu_max L/H² = 0.21 gives a 27 % error in the pressure drop and the cell (Ca = 0.01) loses 5.5 % of its area by step 700); now refused naming lattice.tau
 fn gap_compressible_channel_should_be_refused() {
     assert_refused(&cell(5.0, 0.01), "lattice.tau", "cell τ = 5, Ca = 0.01");
 }
@@ -312,14 +308,16 @@ fn strong_bonds_hold_the_rigid_particle_with_bonds_in_range() {
 
 #[test]
 fn reynolds_edge_inside_is_accepted_outside_is_refused() {
-    let mut cfg = particle(10.0, 1.0);
+    let mut cfg = particle(1.0, 1.0);
     cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Fixed;
-    let inside = scene_outcome(&cfg, SCENE_STEPS, 100);
-    assert!(
-        !matches!(inside, Outcome::Refused(_)) && inside.acceptable(),
-        "Re = 10 is accepted (measured: stopped by the fluid's density band at step 100): {}",
-        inside.short()
+    assert_stable(
+        &scene_outcome(&cfg, SCENE_STEPS, 100),
+        "fixed particle, Re = 1",
     );
+    // Re = 10 is inside the simulated_re range but its Poiseuille density drop is not (before capillary-cases
+    // 53eb8d0 it ran and was stopped by lbm-core's density band at step 100)
+    cfg.lattice.simulated_re = Some(10.0);
+    assert_refused(&scene_outcome(&cfg, 10, 10), "lattice.tau", "Re = 10");
     cfg.lattice.simulated_re = Some(12.0);
     assert_refused(
         &scene_outcome(&cfg, 10, 10),
@@ -352,7 +350,13 @@ fn area_penalty_edges() {
     }
     let mut cfg = base_scene("cell_alone", 16);
     cfg.cell.as_mut().unwrap().area_penalty = 100.0;
-    assert_stopped(&scene_outcome(&cfg, SCENE_STEPS, 100), "cell k_a = 100");
+    // outside: k_a = 100 (K_a = 8.9 > 1) is refused naming the field (it used to be stopped at step 19 by a
+    // membrane self-intersection); 101 is outside the field's range
+    assert_refused(
+        &scene_outcome(&cfg, SCENE_STEPS, 100),
+        "cell.area_penalty",
+        "cell k_a = 100",
+    );
     cfg.cell.as_mut().unwrap().area_penalty = 101.0;
     assert_refused(
         &scene_outcome(&cfg, 10, 10),
@@ -362,9 +366,7 @@ fn area_penalty_edges() {
 }
 
 #[test]
-#[ignore = "gap: capillary-cases accepts cell.area_penalty up to 100, but k_a >= 20 at N_H = 16 is explicit-coupling \
-            unstable (stopped at step 215 for 20, 19 for 100, not naming k_a); should be refused naming \
-            cell.area_penalty (reported)"]
+/// Gap found by the sweep, closed by capillary-cases 53eb8d0 (before it, capillary-cases accepted cell.area_penalty up to 100, but k_a >= 20 at N_H = 16 is explicit-coupling unstable (stopped at step 215 for 20, 19 for 100, not naming k_a)); now refused naming cell.area_penalty
 fn gap_stiff_area_penalty_should_be_refused() {
     let mut cfg = base_scene("cell_alone", 16);
     cfg.cell.as_mut().unwrap().area_penalty = 20.0;
@@ -389,9 +391,9 @@ fn particle_wall_gap_edges() {
             );
         }
     }
-    // just inside: the seed's 12.5 nm gap; the fixed particle runs stably, the soft one runs or is stopped by a
-    // typed error (measured at N_H = 12: stable before capillary-cases 3f6cc19, stopped at step 237 by
-    // IbmError::OutsideDomain after it), never garbage
+    // just inside: the seed's 12.5 nm gap; the fixed particle runs stably; the soft one is never garbage (measured
+    // at N_H = 12: stable before capillary-cases 3f6cc19, stopped at step 237 by IbmError::OutsideDomain after it,
+    // refused by the explicit K_s bound naming particle.ca after 53eb8d0)
     let mut cfg = particle(0.1, 1.0);
     cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Fixed;
     assert_stable(
@@ -400,29 +402,22 @@ fn particle_wall_gap_edges() {
     );
     cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Soft;
     let o = scene_outcome(&cfg, SCENE_STEPS, 100);
-    assert!(
-        o.acceptable() && !matches!(o, Outcome::Refused(_)),
-        "soft particle, gap 12.5 nm: {}",
-        o.short()
-    );
-    // a gap far below the repulsion range: the run is stopped (typed) at once, not garbage
+    assert!(o.acceptable(), "soft particle, gap 12.5 nm: {}", o.short());
+    // a gap far below the wall-repulsion range (6.25 nm) is refused (it used to launch the particle at step 1)
     for mech in [ParticleMechanics::Rigid, ParticleMechanics::Soft] {
         let mut cfg = particle(0.1, 1.0);
         cfg.particle.as_mut().unwrap().mechanics = mech;
         cfg.particle.as_mut().unwrap().phys_gap = 1e-12;
-        let o = scene_outcome(&cfg, 100, 10);
-        assert!(
-            matches!(o, Outcome::Stopped { step, .. } if step <= 2),
-            "{mech:?} gap 1e-12 m: {}",
-            o.short()
+        assert_refused(
+            &scene_outcome(&cfg, 100, 10),
+            "particle.phys_gap",
+            &format!("{mech:?} gap 1e-12 m"),
         );
     }
 }
 
 #[test]
-#[ignore = "gap: capillary-cases accepts particle.phys_gap below contact.phys_particle_wall_range (6.25 nm), where the \
-            wall repulsion ∝ d^(-5/2) launches the particle (rigid, gap 1 nm: to y = 71 Δx in one step); should be \
-            refused naming particle.phys_gap (reported)"]
+/// Gap found by the sweep, closed by capillary-cases 53eb8d0 (before it, capillary-cases accepted particle.phys_gap below contact.phys_particle_wall_range (6.25 nm), where the wall repulsion ∝ d^(-5/2) launches the particle (rigid, gap 1 nm: to y = 71 Δx in one step)); now refused naming particle.phys_gap
 fn gap_particle_inside_the_repulsion_range_should_be_refused() {
     let mut cfg = particle(0.1, 1.0);
     cfg.particle.as_mut().unwrap().phys_gap = 1e-9;
@@ -482,8 +477,7 @@ fn marker_spacing_edges() {
 }
 
 #[test]
-#[ignore = "gap: capillary-cases accepts cell.marker_spacing = 2 Δx, where the cell leaks (A/A0 = 0.916 by step 900 \
-            with k_a = 1, no error); the upper bound should be about 1.75 Δx (measured A/A0 within 3.5 %) (reported)"]
+/// Gap found by the sweep, closed by capillary-cases 53eb8d0 (before it, capillary-cases accepted cell.marker_spacing = 2 Δx, where the cell leaks (A/A0 = 0.916 by step 900 with k_a = 1, no error); the upper bound should be about 1.75 Δx (measured A/A0 within 3.5 %)); now refused
 fn gap_coarse_markers_should_be_refused() {
     let mut cfg = base_scene("cell_alone", 16);
     cfg.cell.as_mut().unwrap().marker_spacing = 2.0;
