@@ -172,3 +172,50 @@ fn quick_atlas_errors_fall_with_resolution_and_outputs_parse() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn preset_flag_overrides_the_scene_and_refuses_unknown_names() {
+    let bin = env!("CARGO_BIN_EXE_capillary");
+    let out = std::process::Command::new(bin)
+        .args(["info", "cell_alone", "--preset", "fine"])
+        .output()
+        .expect("run capillary");
+    assert!(
+        out.status.success(),
+        "capillary info --preset fine failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("N_H = H/Δx = 3.8000e1"),
+        "preset `fine` (lattice.n_h = 38) not applied:\n{text}"
+    );
+    let bad = std::process::Command::new(bin)
+        .args(["info", "cell_alone", "--preset", "ultra"])
+        .output()
+        .expect("run capillary");
+    assert_eq!(
+        bad.status.code(),
+        Some(2),
+        "unknown preset must exit with 2"
+    );
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("--preset") && err.contains("draft, default, fine"),
+        "error does not name the flag and the accepted presets: {err}"
+    );
+    let help = std::process::Command::new(bin)
+        .args(["run", "--help"])
+        .output()
+        .expect("run capillary");
+    let help = String::from_utf8_lossy(&help.stdout);
+    for p in capillary::atlas::presets::presets() {
+        for o in &p.overrides {
+            assert!(
+                help.contains(&o.to_string()),
+                "`capillary run --help` does not document `{o}` of preset {}",
+                p.name
+            );
+        }
+    }
+}

@@ -121,10 +121,7 @@ pub fn orders(rows: &[&Record]) -> Vec<Ladder> {
             .collect();
         pts.sort_by_key(|p| p.0);
         let lsq = convergence_order(&pts);
-        let pair: Vec<f64> = pts
-            .windows(2)
-            .filter_map(convergence_order)
-            .collect();
+        let pair: Vec<f64> = pts.windows(2).filter_map(convergence_order).collect();
         out.push((k, pts, lsq, pair));
     }
     out
