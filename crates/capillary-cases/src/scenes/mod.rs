@@ -40,7 +40,7 @@ pub const SCENES: &[SceneEntry] = &[
     },
     SceneEntry {
         name: "cell_over_soft_particle",
-        summary: "circular cell passing a soft adhering particle, h/b = 0.25 (experimental: the particle slides, the run diverges at t* ≈ 4)",
+        summary: "circular cell passing a soft adhering particle, h/b = 0.25 (experimental: the particle slides and detaches, the run diverges at t* ≈ 4)",
         kind: SceneKind::CellOverParticle,
         toml: include_str!("../../scenes/cell_over_soft_particle.toml"),
     },
