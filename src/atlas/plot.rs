@@ -81,8 +81,11 @@ pub fn pareto_png(rows: &[&Record], problem: Problem) -> Result<Vec<u8>, AtlasEr
         y0 = y0.min(r.error);
         y1 = y1.max(r.error);
     }
-    let (x0, x1) = (x0 / 1.6, x1 * 1.6);
-    let (y0, y1) = (y0 / 2.0, y1 * 2.0);
+    // whole decades, so that a narrow range still shows labelled powers of ten
+    let decade_lo = |v: f64| 10f64.powf(v.log10().floor());
+    let decade_hi = |v: f64| 10f64.powf(v.log10().ceil());
+    let (x0, x1) = (decade_lo(x0 / 1.3), decade_hi(x1 * 1.3));
+    let (y0, y1) = (decade_lo(y0 / 1.5), decade_hi(y1 * 1.5));
     let mut knobs: Vec<&str> = Vec::new();
     for r in &usable {
         if !knobs.contains(&r.knob.as_str()) {
@@ -112,6 +115,8 @@ pub fn pareto_png(rows: &[&Record], problem: Problem) -> Result<Vec<u8>, AtlasEr
             .x_desc("CPU time of the run [s] (single thread)")
             .y_desc(metric)
             .label_style(("sans-serif", 14))
+            .x_labels(12)
+            .y_labels(12)
             .x_label_formatter(&|v| format!("{v:.2e}"))
             .y_label_formatter(&|v| format!("{v:.1e}"))
             .draw()
@@ -144,11 +149,20 @@ pub fn pareto_png(rows: &[&Record], problem: Problem) -> Result<Vec<u8>, AtlasEr
                     .draw_series(LineSeries::new(p.clone(), color.stroke_width(2)))
                     .map_err(perr)?;
             }
-            chart
-                .draw_series(p.iter().map(|&q| Circle::new(q, 5, color.filled())))
-                .map_err(perr)?
-                .label(knob.to_string())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+            // the palette repeats after ten knobs: triangles from the eleventh on
+            if k < PALETTE.len() {
+                chart
+                    .draw_series(p.iter().map(|&q| Circle::new(q, 5, color.filled())))
+                    .map_err(perr)?
+                    .label(knob.to_string())
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));
+            } else {
+                chart
+                    .draw_series(p.iter().map(|&q| TriangleMarker::new(q, 7, color.filled())))
+                    .map_err(perr)?
+                    .label(knob.to_string())
+                    .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 7, color.filled()));
+            }
             for r in &group {
                 let label = if r.is_base() {
                     format!("{} (base)", r.value)
