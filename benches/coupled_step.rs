@@ -7,7 +7,7 @@
 use capillary::capillary_cases::scene::{BuildOptions, Scene};
 use capillary::capillary_cases::scenes;
 use capillary::lbm_core::boundary::{Edge, ZouHePressure, ZouHeVelocity, ZouHeWall};
-use capillary::lbm_core::{Bgk, Collision, Guo, Solver};
+use capillary::lbm_core::{Bgk, Guo, Solver};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 fn scene(name: &str) -> Scene {
@@ -21,7 +21,7 @@ fn scene(name: &str) -> Scene {
 fn plain_channel(c: &mut Criterion) {
     let mut s = scene("channel_poiseuille");
     let lat = s.fluid.lattice();
-    let tau = s.fluid.collision().tau();
+    let tau = s.units.tau();
     let u_max = s.units.u_max();
     let mut bare = Solver::new(lat, Bgk::new(tau).expect("tau"), Guo).expect("solver");
     bare.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
