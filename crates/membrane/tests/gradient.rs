@@ -198,6 +198,8 @@ proptest! {
         let x: Vec<Pt2> = ngon(n, r, 0.2).into_iter().map(|p| centre + p.coords + Vec2::new(g.sym(), g.sym()) * 0.05).collect();
         let params = RepulsionParams::default();
         prop_assume!(x.iter().all(|p| (wall.distance(p) - params.cutoff).abs() > 1e-3 && wall.distance(p) > 0.1));
+        // the polygon's nearest vertex can sit farther than `gap` (sag of the n-gon): the gradient check needs a force
+        prop_assume!(x.iter().any(|p| wall.distance(p) < params.cutoff));
         let mut f = vec![Vec2::zeros(); n];
         repulsion::accumulate_wall_repulsion(&x, &mut f, &wall, &params).unwrap();
         let fd = fd_force(&x, 1e-6, |y| repulsion::wall_repulsion_energy(y, &wall, &params).unwrap());
