@@ -239,6 +239,8 @@ fn particle(re: f64, sigma: f64) -> capillary::capillary_cases::config::SceneCon
     cfg.lattice.simulated_re = Some(re);
     cfg.lattice.mach_limit = 0.3;
     cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Rigid;
+    // the rigid particle's spacing of the registered rigid scenes (particle_alone's 1Δx is its soft particle's)
+    cfg.particle.as_mut().unwrap().marker_spacing = 0.5;
     let mut a = cfg.adhesion.clone().unwrap_or_default();
     a.sigma_tilde = sigma;
     cfg.adhesion = Some(a);

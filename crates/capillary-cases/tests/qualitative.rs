@@ -79,6 +79,7 @@ fn rigid_adhering_particle_alone_stays_bound() {
     let p = c.particle.as_mut().unwrap();
     p.mechanics = ParticleMechanics::Rigid;
     p.aspect_ratio = 0.75;
+    p.marker_spacing = 0.5; // the rigid scenes' spacing (particle_alone's 1Δx is for its soft particle)
     c.run.t_end = 1.0;
     let (_, _, nl) = run(&c);
     let last = *nl.last().unwrap();
