@@ -17,8 +17,6 @@
 //! | [`rigid_body`] | 2D rigid carriers: free, fixed or prescribed |
 //! | [`capillary_cases`] | the study's scenes: coupling, configs in physical units, observables, output |
 
-/// Accuracy–cost atlas: reference problems across the numerical knobs (`capillary atlas`, docs/accuracy-cost.md),
-/// and the named presets of `capillary run --preset`.
 pub mod atlas;
 
 pub use adhesion_kinetics;
