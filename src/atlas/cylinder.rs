@@ -31,46 +31,9 @@ pub const CL_REF: f64 = 0.0107;
 /// Mid-range reference pressure difference (Schäfer & Turek 1996: 0.1172–0.1176).
 pub const DP_REF: f64 = 0.1174;
 
-/// Immersed-boundary kernel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum KernelKind {
-    /// MLS, exponential weight (α = 0.3, r_w = 1.5 Δx): the workspace default.
-    MlsExponential,
-    /// MLS, cubic-spline weight (r_w = 1.6 Δx).
-    MlsCubicSpline,
-    /// Roma, Grotberg & Peskin (1999) 3-point function.
-    Roma3,
-    /// Peskin (2002) 4-point function.
-    Peskin4,
-}
-
-impl KernelKind {
-    /// Name used in the CSV (the SceneConfig spelling).
-    pub fn name(self) -> &'static str {
-        match self {
-            KernelKind::MlsExponential => "mls_exponential",
-            KernelKind::MlsCubicSpline => "mls_cubic_spline",
-            KernelKind::Roma3 => "roma3",
-            KernelKind::Peskin4 => "peskin4",
-        }
-    }
-    /// All four kernels.
-    pub const ALL: [KernelKind; 4] = [
-        KernelKind::MlsExponential,
-        KernelKind::MlsCubicSpline,
-        KernelKind::Roma3,
-        KernelKind::Peskin4,
-    ];
-}
-
-/// Which load method gives the atlas's primary C_D error.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LoadMethod {
-    /// The study's normal probes (physics.md §5.6).
-    Probe,
-    /// Sum of the direct-forcing reactions.
-    Reaction,
-}
+/// Immersed-boundary kernel and load method: the scene configuration's choices (one spelling for the CSV, the
+/// TOML and the CLI).
+pub use capillary_cases::config::{KernelKind, LoadMethod};
 
 /// One Schäfer–Turek setting.
 #[derive(Debug, Clone, Copy, PartialEq)]

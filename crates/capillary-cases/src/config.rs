@@ -452,6 +452,14 @@ pub enum KernelKind {
 }
 
 impl KernelKind {
+    /// All four kernels.
+    pub const ALL: [KernelKind; 4] = [
+        KernelKind::MlsExponential,
+        KernelKind::MlsCubicSpline,
+        KernelKind::Roma3,
+        KernelKind::Peskin4,
+    ];
+
     /// Name as in the TOML.
     pub fn name(self) -> &'static str {
         match self {
