@@ -519,6 +519,13 @@ pub struct IbmConfig {
     /// Membrane coupling: `explicit_force` (default; spread forces, advect vertices) or `seed_direct_forcing`
     /// (the seed's scheme; diverges in this implementation, see `coupling::membrane`).
     pub membrane_coupling: crate::coupling::membrane::MembraneCoupling,
+    /// Structural sub-steps `s` per fluid step, accepted 1–64; default 1 (the study's one update per step).
+    /// Explicit coupling: the vertices are advected in `s` sub-steps through the step's frozen fluid field,
+    /// `x_{k+1} = x_k + (Δt/s) u(x_k)`, `u` re-interpolated at every sub-position (the elastic forces are still
+    /// spread once per fluid step, so this refines the trajectory, not the stability limit). Seed direct forcing:
+    /// the membrane integrator's sub-steps (`membrane::IntegratorParams::substeps`, raised automatically
+    /// if its stability number needs more). Cost: `s` interpolations per vertex per step.
+    pub structure_substeps: usize,
 }
 
 impl Default for IbmConfig {
@@ -530,6 +537,7 @@ impl Default for IbmConfig {
             load_method: LoadMethod::Probe,
             probe_distance: 1.2,
             membrane_coupling: crate::coupling::membrane::MembraneCoupling::ExplicitForce,
+            structure_substeps: 1,
         }
     }
 }
@@ -809,6 +817,12 @@ impl SceneConfig {
             self.ibm.iterations as f64,
             (1..=50).contains(&self.ibm.iterations),
             "an integer in [1, 50]",
+        )?;
+        check(
+            "ibm.structure_substeps",
+            self.ibm.structure_substeps as f64,
+            (1..=crate::scene::MAX_MEMBRANE_SUBSTEPS).contains(&self.ibm.structure_substeps),
+            "an integer in [1, 64]",
         )?;
         check(
             "ibm.probe_distance",

@@ -177,7 +177,7 @@ impl Scene {
 
         let integrator = IntegratorParams {
             dt: 1.0,
-            substeps: 1,
+            substeps: config.ibm.structure_substeps.max(1),
             policy: StabilityPolicy::AutoSubstep {
                 max_substeps: MAX_MEMBRANE_SUBSTEPS,
             },
@@ -599,7 +599,9 @@ impl Scene {
             };
             if let Some(c) = &mut self.cell {
                 match c.coupling {
-                    MembraneCoupling::ExplicitForce => c.advect(&self.kernel, &grid)?,
+                    MembraneCoupling::ExplicitForce => {
+                        c.advect(&self.kernel, &grid, self.config.ibm.structure_substeps)?;
+                    }
                     MembraneCoupling::SeedDirectForcing => {
                         report.cell_substeps = c.advance(&self.kernel, &grid)?.substeps;
                     }
@@ -607,7 +609,9 @@ impl Scene {
             }
             match &mut self.particle {
                 Some(Particle::Soft(m)) => match m.coupling {
-                    MembraneCoupling::ExplicitForce => m.advect(&self.kernel, &grid)?,
+                    MembraneCoupling::ExplicitForce => {
+                        m.advect(&self.kernel, &grid, self.config.ibm.structure_substeps)?;
+                    }
                     MembraneCoupling::SeedDirectForcing => {
                         m.advance(&self.kernel, &grid)?;
                     }

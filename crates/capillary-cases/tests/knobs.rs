@@ -71,6 +71,44 @@ fn out_of_range_iterations_are_refused_with_the_field_name() {
 }
 
 #[test]
+fn structure_substeps_are_validated_and_refine_only_the_trajectory() {
+    for bad in [0usize, 65] {
+        let mut c = cfg("");
+        c.ibm.structure_substeps = bad;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("ibm.structure_substeps") && e.contains("[1, 64]"),
+            "{e}"
+        );
+    }
+    // 20 coupled steps with s = 1 and s = 4: the same run to within the sub-step's O(Δt² |∇u| u) correction
+    // (|u| ≲ 10⁻³, |∇u| ≲ 10⁻³ per step here), but not bitwise the same (the knob reaches the advection).
+    let run = |s: usize| {
+        let mut c = cfg("");
+        c.ibm.structure_substeps = s;
+        let mut sc = Scene::build(&c, &BuildOptions::default()).unwrap();
+        for _ in 0..20 {
+            sc.step().unwrap();
+        }
+        sc.cell.as_ref().unwrap().vertices().to_vec()
+    };
+    let (a, b) = (run(1), run(4));
+    let d = a
+        .iter()
+        .zip(&b)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max);
+    assert!(
+        d > 0.0,
+        "ibm.structure_substeps = 4 must change the advection"
+    );
+    assert!(
+        d < 1e-6,
+        "sub-stepping moved a vertex by {d:e} Δx in 20 steps (> 1e-6)"
+    );
+}
+
+#[test]
 fn every_kernel_runs_a_few_coupled_steps() {
     for k in [
         KernelKind::MlsExponential,

@@ -154,20 +154,25 @@ impl MembraneBody {
         Ok(())
     }
 
-    /// Explicit coupling, stage "advance": `x ← x + u(x) Δt` with `u` interpolated at the vertices, then the
-    /// markers are refreshed.
+    /// Explicit coupling, stage "advance": `x ← x + u(x) Δt` with `u` interpolated at the vertices, in
+    /// `substeps` sub-steps through the frozen fluid field (`x_{k+1} = x_k + (Δt/s) u(x_k)`; `s = 1` is the
+    /// single update), then the markers are refreshed.
     ///
     /// # Errors
     /// [`CasesError::Physics`] from sampling or if the new chain is degenerate (self-intersecting, inverted).
-    pub fn advect<K: Kernel>(&mut self, kernel: &K, grid: &GridView<'_>) -> Result<(), CasesError> {
-        for (v, (x, o)) in self
-            .membrane
-            .positions()
-            .iter()
-            .zip(self.scratch_x.iter_mut())
-            .enumerate()
-        {
-            *o = *x + sample_clamped(kernel, grid, v, *x)?.u;
+    pub fn advect<K: Kernel>(
+        &mut self,
+        kernel: &K,
+        grid: &GridView<'_>,
+        substeps: usize,
+    ) -> Result<(), CasesError> {
+        let s = substeps.max(1);
+        let h = 1.0 / s as f64;
+        self.scratch_x.copy_from_slice(self.membrane.positions());
+        for _ in 0..s {
+            for (v, x) in self.scratch_x.iter_mut().enumerate() {
+                *x += sample_clamped(kernel, grid, v, *x)?.u * h;
+            }
         }
         self.membrane
             .set_positions(&self.scratch_x)
@@ -307,5 +312,56 @@ mod tests {
             "Σ ds = P₀ at rest"
         );
         assert!(b.delta_p().abs() < 1e-14);
+    }
+
+    #[test]
+    fn sub_stepped_advection_converges_to_the_exact_rotation_at_first_order() {
+        // Frozen rigid rotation u = ω ẑ × (x − c): the exact trajectory keeps |x − c|; s forward-Euler sub-steps
+        // of Δt/s grow it by (1 + ω²/s²)^{s/2} − 1 ≈ ω²/(2s) (derived). MLS reproduces linear fields exactly.
+        use ibm_mls::{GridShape, MlsExponential};
+        let (nx, ny) = (40, 40);
+        let c = Pt2::new(20.0, 20.0);
+        let omega = 0.05;
+        let u: Vec<Vec2> = (0..nx * ny)
+            .map(|k| {
+                let (i, j) = ((k % nx) as f64, (k / nx) as f64);
+                Vec2::new(-omega * (j - c.y), omega * (i - c.x))
+            })
+            .collect();
+        let rho = vec![1.0; nx * ny];
+        let grid = GridView {
+            shape: GridShape {
+                nx,
+                ny,
+                periodic_x: false,
+                periodic_y: false,
+            },
+            rho: &rho,
+            u: &u,
+        };
+        let radius_error = |s: usize| {
+            let mesh = Mesh::from_reference(shapes::circle(c, 5.0, 1.0).unwrap()).unwrap();
+            let m = Membrane::new(mesh, 1.0, IntegratorParams::default())
+                .unwrap()
+                .with_model(Stretching::new(0.01).unwrap())
+                .unwrap();
+            let mut b = MembraneBody::new(m, MembraneCoupling::ExplicitForce).unwrap();
+            let r0 = (b.vertices()[0] - c).norm();
+            b.advect(&MlsExponential::default(), &grid, s).unwrap();
+            (b.vertices()[0] - c).norm() / r0 - 1.0
+        };
+        for s in [1_usize, 2, 8] {
+            let exact = (1.0 + omega * omega / (s * s) as f64).powf(s as f64 / 2.0) - 1.0;
+            let e = radius_error(s);
+            assert!(
+                (e - exact).abs() < 1e-3 * exact,
+                "s = {s}: radial drift {e:e} vs forward Euler's (1 + ω²/s²)^(s/2) − 1 = {exact:e} (derived)"
+            );
+        }
+        let ratio = radius_error(1) / radius_error(8);
+        assert!(
+            (ratio - 8.0).abs() < 0.1,
+            "drift(s = 1)/drift(s = 8) = {ratio}, first order in Δt/s expects ≈ 8"
+        );
     }
 }
