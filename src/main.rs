@@ -56,7 +56,7 @@ enum ProblemArg {
     Poiseuille,
     /// Schäfer–Turek 2D-1, Re = 20 (published; lbm-core + ibm-mls).
     SchaferTurek,
-    /// The study's default scene (against its finest setting).
+    /// The study's scene `cell_over_adhering_particle` (against its finest setting).
     Scene,
     /// All three.
     All,

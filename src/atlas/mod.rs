@@ -109,7 +109,7 @@ pub enum Problem {
     Poiseuille,
     /// Schäfer–Turek 2D-1 (published coefficients).
     SchaferTurek,
-    /// The study's default scene (against its finest setting).
+    /// The study's scene `cell_over_adhering_particle` (against its finest setting).
     Scene,
 }
 

@@ -38,7 +38,9 @@ fn title(problem: &str) -> &'static str {
     match problem {
         "poiseuille" => "Plane Poiseuille (analytic reference; lbm-core)",
         "schafer_turek" => "Schäfer–Turek 2D-1, Re = 20 (published reference; lbm-core + ibm-mls)",
-        "scene" => "The study's default scene (reference: the finest setting run)",
+        "scene" => {
+            "The study's scene cell_over_adhering_particle (reference: the finest setting run)"
+        }
         _ => "other",
     }
 }

@@ -1,5 +1,6 @@
-//! The study's scene across the knobs: the default scene of `capillary run` (a circular cell over a rigid adhering
-//! particle, h/b = 0.25, t·u_max/H = 5), stepped without output, single-threaded.
+//! The study's scene across the knobs: the registered scene `cell_over_adhering_particle` (a circular cell over a
+//! rigid adhering particle, h/b = 0.25, t·u_max/H = 5; the default scene of `capillary run` when the atlas was
+//! measured), stepped without output, single-threaded.
 //!
 //! Observables per run: δp max (cell stretching), N_L/N_L,0 at t·u_max/H = 2 and 5 (nearest sample) and the
 //! detachment time (first N_L = 0 after bonds existed). There is no analytic or published reference at this
@@ -39,15 +40,16 @@ pub struct SceneOutcome {
     pub t_end: f64,
 }
 
-/// The base scene: the embedded default scene, no output.
+/// Registered scene the atlas measures.
+pub const BASE_SCENE: &str = "cell_over_adhering_particle";
+
+/// The base scene: [`BASE_SCENE`], no output.
 ///
 /// # Errors
 /// Parse errors of the embedded scene (none in a correct build).
 pub fn base_scene() -> Result<SceneConfig, AtlasError> {
-    let mut c = SceneConfig::from_toml_str(
-        capillary_cases::DEFAULT_SCENE_TOML,
-        "<embedded default scene>",
-    )?;
+    let entry = capillary_cases::scenes::find(BASE_SCENE)?;
+    let mut c = SceneConfig::from_toml_str(entry.toml, BASE_SCENE)?;
     c.output.png = false;
     c.output.vtk = false;
     Ok(c)
@@ -204,6 +206,13 @@ pub fn knobs(quick: bool) -> (Vec<usize>, Vec<SceneKnob>) {
             .collect(),
     ));
     knobs.push(("spreading", strings("ibm.spreading", &["plain", "epsilon"])));
+    knobs.push((
+        "structure_substeps",
+        [1i64, 4]
+            .iter()
+            .map(|&c| (c.to_string(), one("ibm.structure_substeps", c.into())))
+            .collect(),
+    ));
     knobs.push((
         "load_method",
         strings("ibm.load_method", &["probe", "reaction"]),
