@@ -50,11 +50,11 @@ pub struct PdfField {
 impl PdfField {
     /// Zero-filled storage for `lattice` in the natural state.
     pub fn new(lattice: &Lattice) -> Self {
-        let stride = (X0 + lattice.nx + 1).div_ceil(8) * 8;
+        let stride = Self::row_stride(lattice.nx);
         let len = stride * (lattice.ny + 2);
         // Arrays start 56 doubles (448 B) apart modulo 512 doubles (4 KiB).
         let array_stride = len.div_ceil(512) * 512 + 56;
-        let data = vec![0.0; array_stride * Q + 8];
+        let data = zeroed_storage(array_stride * Q + 8);
         let misalign = (data.as_ptr() as usize / std::mem::size_of::<f64>()) % 8;
         let base = (8 - misalign) % 8;
         Self {
@@ -69,6 +69,11 @@ impl PdfField {
         }
     }
 
+    /// Row stride for `nx` lattice columns: ghost, `X0` offset and `nx` nodes, rounded up to 8.
+    fn row_stride(nx: usize) -> usize {
+        (X0 + nx + 1).div_ceil(8) * 8
+    }
+
     /// Row stride of the storage (`nx + 9` rounded up to a multiple of 8).
     #[inline]
     pub fn stride(&self) -> usize {
@@ -79,8 +84,20 @@ impl PdfField {
     pub fn fits(&self, lattice: &Lattice) -> bool {
         self.nx == lattice.nx
             && self.ny == lattice.ny
+            && self.stride == Self::row_stride(lattice.nx)
             && self.len == self.stride * (lattice.ny + 2)
+            && self.array_stride >= self.len
             && self.base + self.array_stride * (Q - 1) + self.len <= self.data.len()
+    }
+
+    /// Copy the populations (ghosts included) and the parity of `other`, a field of the same
+    /// shape ([`PdfField::fits`] the same lattice), into this storage.
+    pub(crate) fn copy_from(&mut self, other: &PdfField) {
+        debug_assert!(self.nx == other.nx && self.ny == other.ny && self.len == other.len);
+        for (dst, src) in self.arrays_mut().into_iter().zip(other.arrays()) {
+            dst.copy_from_slice(src);
+        }
+        self.swapped = other.swapped;
     }
 
     /// The nine arrays (ghosts included), read-only.
@@ -186,28 +203,19 @@ impl PdfField {
     /// Make the ghost layer of periodic axes consistent before an odd step, and fold back what
     /// an odd step wrote into the ghosts of periodic axes after it.
     ///
-    /// * Swapped state (odd step next): every ghost whose periodic image is a lattice node gets
-    ///   a copy of that node's nine slots, so the odd step reads the image's post-collision
-    ///   populations.
-    /// * Natural state (after an odd step): a population written by node x into the ghost
-    ///   `g = x + e_q` is moved to the periodic image of `g`, where it belongs.
+    /// Only the slots the AA pattern uses are touched: slot `data[a][g]` of a ghost `g` is read
+    /// by (odd step) or was written by (natural state) the lattice node `x = g − e_a`, so for each
+    /// array `a` only the ghosts one step `e_a` outside the lattice matter (3 of the 9 arrays per
+    /// ghost row or column).
+    ///
+    /// * Swapped state (odd step next): each such ghost slot gets a copy of the slot of the
+    ///   ghost's periodic image, so the odd step reads the image's post-collision populations.
+    /// * Natural state (after an odd step): the population written by node x into the ghost
+    ///   `g = x + e_a` is moved to the periodic image of `g`, where it belongs.
     pub(crate) fn exchange_periodic(&mut self, periodic_x: bool, periodic_y: bool) {
         if !periodic_x && !periodic_y {
             return;
         }
-        let (nx, ny) = (self.nx as isize, self.ny as isize);
-        for i in -1..=nx {
-            self.exchange_one(i, -1, periodic_x, periodic_y);
-            self.exchange_one(i, ny, periodic_x, periodic_y);
-        }
-        for j in 0..ny {
-            self.exchange_one(-1, j, periodic_x, periodic_y);
-            self.exchange_one(nx, j, periodic_x, periodic_y);
-        }
-    }
-
-    #[inline]
-    fn exchange_one(&mut self, gi: isize, gj: isize, periodic_x: bool, periodic_y: bool) {
         let (nx, ny) = (self.nx as isize, self.ny as isize);
         let wrap = |v: isize, n: isize, p: bool| -> Option<isize> {
             if (0..n).contains(&v) {
@@ -218,26 +226,74 @@ impl PdfField {
                 None
             }
         };
-        let (Some(ii), Some(jj)) = (wrap(gi, nx, periodic_x), wrap(gj, ny, periodic_y)) else {
-            return;
-        };
-        let g = self.offset(gi, gj);
-        let img = self.offset(ii, jj);
-        if self.swapped {
-            for q in 0..Q {
-                *self.at_mut(q, g) = self.at(q, img);
+        let fill = self.swapped;
+        for a in 1..Q {
+            let (ex, ey) = (C[a][0] as isize, C[a][1] as isize);
+            let base = self.base + a * self.array_stride;
+            let pair = |this: &mut Self, gi: isize, gj: isize| {
+                let (Some(ii), Some(jj)) = (wrap(gi, nx, periodic_x), wrap(gj, ny, periodic_y))
+                else {
+                    return;
+                };
+                let (g, img) = (base + this.offset(gi, gj), base + this.offset(ii, jj));
+                if fill {
+                    this.data[g] = this.data[img];
+                } else {
+                    this.data[img] = this.data[g];
+                }
+            };
+            // Ghost rows: sources on the first or last lattice row.
+            if ey != 0 {
+                let gj = if ey < 0 { -1 } else { ny };
+                for i in 0..nx {
+                    pair(self, i + ex, gj);
+                }
             }
-        } else {
-            for q in 0..Q {
-                // Written by the lattice node g − e_q during the odd step?
-                let (si, sj) = (gi - C[q][0] as isize, gj - C[q][1] as isize);
-                if (0..nx).contains(&si) && (0..ny).contains(&sj) {
-                    *self.at_mut(q, img) = self.at(q, g);
+            // Ghost columns (rows inside the lattice; the corners were done above).
+            if ex != 0 {
+                let gi = if ex < 0 { -1 } else { nx };
+                for j in 0..ny {
+                    if (0..ny).contains(&(j + ey)) {
+                        pair(self, gi, j + ey);
+                    }
                 }
             }
         }
     }
 }
+
+/// A zero-filled vector of `n` values whose pages the kernel is asked to back with transparent
+/// huge pages (Linux `madvise(MADV_HUGEPAGE)`; elsewhere, or if refused, ordinary pages).
+fn zeroed_storage(n: usize) -> Vec<f64> {
+    let mut v: Vec<f64> = Vec::with_capacity(n);
+    advise_huge_pages(v.as_mut_ptr() as usize, n * std::mem::size_of::<f64>());
+    v.resize(n, 0.0);
+    v
+}
+
+#[cfg(target_os = "linux")]
+#[allow(unsafe_code)]
+fn advise_huge_pages(addr: usize, bytes: usize) {
+    const PAGE: usize = 4096;
+    const MADV_HUGEPAGE: i32 = 14;
+    unsafe extern "C" {
+        fn madvise(addr: *mut std::ffi::c_void, len: usize, advice: i32) -> i32;
+    }
+    let start = addr.div_ceil(PAGE) * PAGE;
+    let end = (addr + bytes) / PAGE * PAGE;
+    if end > start + (2 << 20) {
+        // SAFETY: [start, end) lies inside the allocation of `bytes` bytes at `addr`, owned by
+        // the caller and not yet initialised; MADV_HUGEPAGE only changes how the kernel backs
+        // these pages (contents and validity are unaffected) and a failure (return value −1,
+        // e.g. THP disabled) leaves ordinary pages, so the result is ignored.
+        unsafe {
+            madvise(start as *mut std::ffi::c_void, end - start, MADV_HUGEPAGE);
+        }
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn advise_huge_pages(_addr: usize, _bytes: usize) {}
 
 impl PartialEq for PdfField {
     /// Equal when the shapes, the parity and every stored population (ghosts included) agree;

@@ -728,7 +728,8 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             ));
         }
         self.step = state.step;
-        self.pdfs = state.pdfs;
+        // Copied into the existing storage, which keeps its huge-page backing (PdfField::new).
+        self.pdfs.copy_from(&state.pdfs);
         self.force = state.force;
         self.rho = state.rho;
         self.u = state.u;

@@ -52,3 +52,37 @@ fn restored_checkpoint_continues_bitwise() {
         "restored run diverged from the original"
     );
 }
+
+#[test]
+fn serial_and_parallel_runs_are_bitwise_identical_on_periodic_lattices() {
+    use lbm_core::{Bgk, NoForce};
+    for lat in [Lattice::periodic(67, 41), Lattice::channel(50, 33, true)] {
+        let make = |threads: Threads| {
+            let mut s = Solver::new(lat, Bgk::new(0.9).unwrap(), NoForce)
+                .unwrap()
+                .with_threads(threads);
+            s.set_parallel_min_nodes(0);
+            if !lat.periodic_y {
+                s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+                    .unwrap();
+                s.add_boundary(Box::new(ZouHeWall::new(Edge::North, Vec2::new(0.05, 0.0))))
+                    .unwrap();
+            }
+            s.initialize_equilibrium(|i, j| {
+                (
+                    1.0 + 0.01 * ((3 * i + j) % 7) as f64,
+                    Vec2::new(0.02 * ((i * j) % 3) as f64, -0.01 * (j % 5) as f64),
+                )
+            })
+            .unwrap();
+            s
+        };
+        let (mut a, mut b) = (make(Threads::Serial), make(Threads::Rayon));
+        a.run(151).unwrap();
+        b.run(151).unwrap();
+        assert!(
+            a.state() == b.state(),
+            "populations differ between serial and rayon runs on {lat:?}"
+        );
+    }
+}
