@@ -80,6 +80,12 @@ impl PdfField {
         self.stride
     }
 
+    /// Bytes of population storage (nine arrays with their ghost layers and padding).
+    #[inline]
+    pub fn storage_bytes(&self) -> usize {
+        self.data.len() * std::mem::size_of::<f64>()
+    }
+
     /// Whether this storage has the shape of `lattice`.
     pub fn fits(&self, lattice: &Lattice) -> bool {
         self.nx == lattice.nx

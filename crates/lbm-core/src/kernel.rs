@@ -14,10 +14,61 @@ use crate::collision::Collision;
 use crate::d2q9::Q;
 use crate::forcing::Forcing;
 
+/// Nodes per cache line of f64 (64 B).
+const LINE: usize = 8;
+
+/// How far ahead (in nodes) the row kernel prefetches each of its nine streams: 128 nodes =
+/// 1 KiB = 16 cache lines per stream. Measured on the 4000 × 2000 lattice (docs/performance.md):
+/// 128 and 256 gain about 10 % over no prefetch with one and two threads, 512 and 1024 less.
+const PREFETCH_DISTANCE: usize = 128;
+
+/// Hint the CPU to fetch the cache line holding `s[i]` into L1 (a no-op off x86-64). `i` must be
+/// in bounds; the hint itself never faults and changes no value.
+#[inline(always)]
+fn prefetch(s: &[f64], i: usize) {
+    debug_assert!(i < s.len());
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    // SAFETY: `_mm_prefetch` is `unsafe` only through its `target_feature(enable = "sse")`
+    // attribute (SSE is part of the x86-64 baseline); a prefetch is a hint that reads no value
+    // architecturally and cannot fault, and the address is that of an element of `s`.
+    unsafe {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        _mm_prefetch::<_MM_HINT_T0>(s.as_ptr().add(i).cast::<i8>());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (s, i);
+}
+
+/// Prefetch the body force of the 8 nodes from `i` on (16 B per node: two cache lines).
+#[inline(always)]
+fn prefetch_force(force: &[Vec2], i: usize) {
+    if i + LINE <= force.len() {
+        prefetch_vec2(force, i);
+        prefetch_vec2(force, i + LINE / 2);
+    }
+}
+
+#[inline(always)]
+fn prefetch_vec2(force: &[Vec2], i: usize) {
+    debug_assert!(i < force.len());
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    // SAFETY: as in `prefetch`: a hint on the address of an element of `force`.
+    unsafe {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        _mm_prefetch::<_MM_HINT_T0>(force.as_ptr().add(i).cast::<i8>());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (force, i);
+}
+
 /// Update one row. `force` is the row's body-force density (ignored unless `F::ENABLED`).
+/// `PREFETCH` adds software prefetches ahead of the nine streams (for lattices that do not fit
+/// in the caches; on cache-resident ones the extra instructions only cost time).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(crate) fn row<C: Collision, F: Forcing, const ODD: bool>(
+pub(crate) fn row<C: Collision, F: Forcing, const ODD: bool, const PREFETCH: bool>(
     collision: &C,
     s0: &mut [f64],
     s1: &mut [f64],
@@ -35,56 +86,90 @@ pub(crate) fn row<C: Collision, F: Forcing, const ODD: bool>(
     let (s5, s6, s7, s8) = (&mut s5[..n], &mut s6[..n], &mut s7[..n], &mut s8[..n]);
     let force = if F::ENABLED { &force[..n] } else { force };
     let rates = collision.rates();
-    for i in 0..n {
-        let mut f: [f64; Q] = if ODD {
-            [
-                s0[i], s3[i], s4[i], s1[i], s2[i], s7[i], s8[i], s5[i], s6[i],
-            ]
-        } else {
-            [
-                s0[i], s1[i], s2[i], s3[i], s4[i], s5[i], s6[i], s7[i], s8[i],
-            ]
-        };
-        let rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
-        let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
-        let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
-        let inv = 1.0 / rho;
-        let (fx, fy) = if F::ENABLED {
-            (force[i].x, force[i].y)
-        } else {
-            (0.0, 0.0)
-        };
-        let ux = (jx + F::VELOCITY_SHIFT * fx) * inv;
-        let uy = (jy + F::VELOCITY_SHIFT * fy) * inv;
-        collision.collide(&mut f, rho, ux, uy);
-        if F::ENABLED {
-            let mut src = [0.0; Q];
-            F::source(ux, uy, fx, fy, rates, &mut src);
-            for q in 0..Q {
-                f[q] += src[q];
+    macro_rules! node {
+        ($i:expr) => {{
+            let i: usize = $i;
+            let mut f: [f64; Q] = if ODD {
+                [
+                    s0[i], s3[i], s4[i], s1[i], s2[i], s7[i], s8[i], s5[i], s6[i],
+                ]
+            } else {
+                [
+                    s0[i], s1[i], s2[i], s3[i], s4[i], s5[i], s6[i], s7[i], s8[i],
+                ]
+            };
+            let rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
+            let jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
+            let jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
+            let inv = 1.0 / rho;
+            let (fx, fy) = if F::ENABLED {
+                (force[i].x, force[i].y)
+            } else {
+                (0.0, 0.0)
+            };
+            let ux = (jx + F::VELOCITY_SHIFT * fx) * inv;
+            let uy = (jy + F::VELOCITY_SHIFT * fy) * inv;
+            collision.collide(&mut f, rho, ux, uy);
+            if F::ENABLED {
+                let mut src = [0.0; Q];
+                F::source(ux, uy, fx, fy, rates, &mut src);
+                for q in 0..Q {
+                    f[q] += src[q];
+                }
+            }
+            if ODD {
+                s0[i] = f[0];
+                s1[i] = f[1];
+                s2[i] = f[2];
+                s3[i] = f[3];
+                s4[i] = f[4];
+                s5[i] = f[5];
+                s6[i] = f[6];
+                s7[i] = f[7];
+                s8[i] = f[8];
+            } else {
+                s0[i] = f[0];
+                s3[i] = f[1];
+                s4[i] = f[2];
+                s1[i] = f[3];
+                s2[i] = f[4];
+                s7[i] = f[5];
+                s8[i] = f[6];
+                s5[i] = f[7];
+                s6[i] = f[8];
+            }
+        }};
+    }
+    if !PREFETCH {
+        for i in 0..n {
+            node!(i);
+        }
+        return;
+    }
+    // Blocks of one cache line per stream; before each block, a software prefetch of the line
+    // PREFETCH_DISTANCE nodes ahead in every stream (measured: docs/performance.md).
+    let mut blk = 0;
+    while blk < n {
+        let ahead = blk + PREFETCH_DISTANCE;
+        if ahead < n {
+            prefetch(s0, ahead);
+            prefetch(s1, ahead);
+            prefetch(s2, ahead);
+            prefetch(s3, ahead);
+            prefetch(s4, ahead);
+            prefetch(s5, ahead);
+            prefetch(s6, ahead);
+            prefetch(s7, ahead);
+            prefetch(s8, ahead);
+            if F::ENABLED {
+                prefetch_force(force, ahead);
             }
         }
-        if ODD {
-            s0[i] = f[0];
-            s1[i] = f[1];
-            s2[i] = f[2];
-            s3[i] = f[3];
-            s4[i] = f[4];
-            s5[i] = f[5];
-            s6[i] = f[6];
-            s7[i] = f[7];
-            s8[i] = f[8];
-        } else {
-            s0[i] = f[0];
-            s3[i] = f[1];
-            s4[i] = f[2];
-            s1[i] = f[3];
-            s2[i] = f[4];
-            s7[i] = f[5];
-            s8[i] = f[6];
-            s5[i] = f[7];
-            s6[i] = f[8];
+        let end = (blk + LINE).min(n);
+        for i in blk..end {
+            node!(i);
         }
+        blk = end;
     }
 }
 

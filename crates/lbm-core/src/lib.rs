@@ -47,7 +47,7 @@
 //! ```
 //!
 //! ## Features
-//! * `parallel` — enables [`Threads::Rayon`] (rayon over rows). The choice stays a run-time
+//! * `parallel` — enables `Threads::Rayon` (rayon over rows). The choice stays a run-time
 //!   argument; without the feature only [`Threads::Serial`] exists.
 //! * `serde` — `Serialize`/`Deserialize` on [`SolverState`], [`PdfField`], [`Lattice`], the
 //!   collision operators and the unit converter, for checkpoints.
@@ -72,7 +72,7 @@ pub use lattice::Lattice;
 pub use parallel::Threads;
 pub use solver::{
     DEFAULT_CHECK_INTERVAL, DEFAULT_DENSITY_LIMIT, DEFAULT_MACH_LIMIT, DEFAULT_PARALLEL_MIN_NODES,
-    Solver, SolverState,
+    DEFAULT_PREFETCH_MIN_BYTES, Solver, SolverState,
 };
 
 /// 2D vector of f64 (nalgebra), used for velocities and forces.

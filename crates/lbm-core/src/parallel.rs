@@ -13,7 +13,7 @@ pub enum Threads {
 }
 
 impl Default for Threads {
-    /// [`Threads::Rayon`] when the `parallel` feature is on, else [`Threads::Serial`].
+    /// `Threads::Rayon` when the `parallel` feature is on, else [`Threads::Serial`].
     fn default() -> Self {
         #[cfg(feature = "parallel")]
         {

@@ -30,6 +30,12 @@ pub const DEFAULT_MACH_LIMIT: f64 = 0.3;
 /// (36 000 nodes) runs faster on one thread than on two, 2000 × 1000 much faster on two.
 pub const DEFAULT_PARALLEL_MIN_NODES: usize = 100_000;
 
+/// Default of [`Solver::set_prefetch_min_bytes`]: population storage size (64 MiB, about
+/// 0.9 million nodes) from which the kernel issues software prefetches. Measured
+/// (docs/performance.md): on 4000 × 2000 prefetching gains about 10 %; on cache-resident
+/// lattices (600 × 60) the extra instructions cost more than they save.
+pub const DEFAULT_PREFETCH_MIN_BYTES: usize = 64 << 20;
+
 /// Default number of steps between two finiteness checks (see [`Solver::set_check_interval`]).
 pub const DEFAULT_CHECK_INTERVAL: u64 = 100;
 
@@ -81,6 +87,7 @@ pub struct Solver<C: Collision, F: Forcing> {
     mach_limit: f64,
     density_limit: f64,
     parallel_min_nodes: usize,
+    prefetch_min_bytes: usize,
 }
 
 impl<C: Collision, F: Forcing> std::fmt::Debug for Solver<C, F> {
@@ -138,6 +145,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             mach_limit: DEFAULT_MACH_LIMIT,
             density_limit: DEFAULT_DENSITY_LIMIT,
             parallel_min_nodes: DEFAULT_PARALLEL_MIN_NODES,
+            prefetch_min_bytes: DEFAULT_PREFETCH_MIN_BYTES,
         };
         s.initialize_equilibrium(|_, _| (1.0, Vec2::zeros()))?;
         Ok(s)
@@ -155,11 +163,19 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     }
 
     /// Lattices with fewer nodes than this run their cell loops serially even with
-    /// [`Threads::Rayon`] (default [`DEFAULT_PARALLEL_MIN_NODES`]): on small lattices the
+    /// `Threads::Rayon` (default [`DEFAULT_PARALLEL_MIN_NODES`]): on small lattices the
     /// synchronisation costs more than the second thread gains. Results are bitwise identical
     /// either way. 0 always uses the thread choice as given.
     pub fn set_parallel_min_nodes(&mut self, nodes: usize) {
         self.parallel_min_nodes = nodes;
+    }
+
+    /// The kernel prefetches its nine streams in software when the population storage
+    /// ([`PdfField::storage_bytes`]) has at least this many bytes (default
+    /// [`DEFAULT_PREFETCH_MIN_BYTES`]); 0 always, `usize::MAX` never. Results are bitwise
+    /// identical either way (a prefetch changes no value).
+    pub fn set_prefetch_min_bytes(&mut self, bytes: usize) {
+        self.prefetch_min_bytes = bytes;
     }
 
     /// The thread choice actually used for this lattice.
@@ -356,10 +372,12 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     /// [`LbmError::MachNumber`] if the flow exceeded the Mach limit, when a check runs.
     pub fn step(&mut self) -> Result<(), LbmError> {
         self.prepare_boundaries()?;
-        if self.pdfs.swapped {
-            self.run_kernel::<true>();
-        } else {
-            self.run_kernel::<false>();
+        let prefetch = self.pdfs.storage_bytes() >= self.prefetch_min_bytes;
+        match (self.pdfs.swapped, prefetch) {
+            (true, true) => self.run_kernel::<true, true>(),
+            (true, false) => self.run_kernel::<true, false>(),
+            (false, true) => self.run_kernel::<false, true>(),
+            (false, false) => self.run_kernel::<false, false>(),
         }
         self.pdfs.swapped = !self.pdfs.swapped;
         self.pdfs
@@ -382,7 +400,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         Ok(())
     }
 
-    fn run_kernel<const ODD: bool>(&mut self) {
+    fn run_kernel<const ODD: bool, const PREFETCH: bool>(&mut self) {
         let (nx, ny) = (self.lattice.nx, self.lattice.ny);
         let w = self.pdfs.stride();
         // Row of array k used by kernel row j is (j + 1 + dy_k), columns from (1 + dx_k).
@@ -400,7 +418,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         let force = &self.force;
         macro_rules! call {
             ($r0:expr, $r1:expr, $r2:expr, $r3:expr, $r4:expr, $r5:expr, $r6:expr, $r7:expr, $r8:expr, $fr:expr) => {
-                kernel::row::<C, F, ODD>(
+                kernel::row::<C, F, ODD, PREFETCH>(
                     &collision,
                     &mut $r0[o[0].1..o[0].1 + nx],
                     &mut $r1[o[1].1..o[1].1 + nx],

@@ -62,6 +62,12 @@ fn serial_and_parallel_runs_are_bitwise_identical_on_periodic_lattices() {
                 .unwrap()
                 .with_threads(threads);
             s.set_parallel_min_nodes(0);
+            // The rayon run with the kernel's software prefetch, the serial one without.
+            s.set_prefetch_min_bytes(if threads == Threads::Serial {
+                usize::MAX
+            } else {
+                0
+            });
             if !lat.periodic_y {
                 s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
                     .unwrap();

@@ -23,9 +23,9 @@ fn force_at(i: usize, j: usize) -> Vec2 {
 }
 
 /// One reference step on `f` (indexed `[j * nx + i][q]`).
-fn reference_step<C: Collision, F: Forcing>(c: &C, lat: Lattice, f: &mut Vec<[f64; Q]>) {
+fn reference_step<C: Collision, F: Forcing>(c: &C, lat: Lattice, f: &mut [[f64; Q]]) {
     let (nx, ny) = (lat.nx, lat.ny);
-    let mut post = f.clone();
+    let mut post = f.to_vec();
     for j in 0..ny {
         for i in 0..nx {
             let p = &mut post[j * nx + i];
@@ -61,10 +61,11 @@ fn reference_step<C: Collision, F: Forcing>(c: &C, lat: Lattice, f: &mut Vec<[f6
     }
 }
 
-fn compare<C: Collision, F: Forcing>(c: C, forcing: F, nx: usize, ny: usize) {
+fn compare<C: Collision, F: Forcing>(c: C, forcing: F, nx: usize, ny: usize, prefetch: bool) {
     let lat = Lattice::periodic(nx, ny);
     let mut s = Solver::new(lat, c, forcing).unwrap();
     s.set_check_interval(0);
+    s.set_prefetch_min_bytes(if prefetch { 0 } else { usize::MAX });
     let mut f: Vec<[f64; Q]> = (0..nx * ny)
         .map(|k| std::array::from_fn(|q| initial(k % nx, k / nx, q)))
         .collect();
@@ -83,8 +84,9 @@ fn compare<C: Collision, F: Forcing>(c: C, forcing: F, nx: usize, ny: usize) {
                 let want = f[j * nx + i];
                 assert!(
                     got == want,
-                    "{} {}×{} step {step} node ({i}, {j}): AA kernel {got:?} vs two-lattice \
-                     reference {want:?} (exact agreement expected: same per-node arithmetic)",
+                    "{} {}×{} prefetch {prefetch} step {step} node ({i}, {j}): AA kernel {got:?} \
+                     vs two-lattice reference {want:?} (exact agreement expected: same per-node \
+                     arithmetic)",
                     C::NAME,
                     nx,
                     ny
@@ -96,9 +98,21 @@ fn compare<C: Collision, F: Forcing>(c: C, forcing: F, nx: usize, ny: usize) {
 
 #[test]
 fn aa_kernel_matches_two_lattice_reference_on_periodic_lattices() {
-    // Odd and even sizes, a lattice narrower than one SIMD vector and one 2 nodes wide.
-    for (nx, ny) in [(13, 7), (16, 10), (3, 5), (2, 2), (37, 4)] {
-        compare(Bgk::new(0.8).unwrap(), NoForce, nx, ny);
-        compare(Trt::with_tau(0.63).unwrap(), Guo, nx, ny);
+    // Odd and even sizes, a lattice narrower than one SIMD vector, one 2 nodes wide, and rows
+    // longer than the prefetch distance (128 nodes) with a partial last cache line; with and
+    // without the kernel's software prefetch.
+    for (nx, ny) in [
+        (13, 7),
+        (16, 10),
+        (3, 5),
+        (2, 2),
+        (37, 4),
+        (203, 3),
+        (136, 2),
+    ] {
+        for prefetch in [false, true] {
+            compare(Bgk::new(0.8).unwrap(), NoForce, nx, ny, prefetch);
+            compare(Trt::with_tau(0.63).unwrap(), Guo, nx, ny, prefetch);
+        }
     }
 }
