@@ -3,11 +3,14 @@
 //!
 //! Run: `cargo bench -p lbm-core --features parallel --bench step`. Domains: 600 × 60 (the
 //! study's channel at N_H = 60, cache-resident), 2000 × 1000 and 4000 × 2000 (memory-bound).
-//! The roofline is an in-place scale of nine f64 arrays over a 4000 × 2000 lattice (the memory
-//! pattern of the AA step: 144 B per node, no write-allocate), reported in Mcell/s.
+//! The roofline is an in-place scale of the nine f64 arrays of a 4000 × 2000 population storage
+//! (`PdfField`: the kernel's layout and huge pages), all nine streams at once row by row (the
+//! memory pattern of the AA step: 144 B per node, no write-allocate), reported in Mcell/s.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use lbm_core::{Bgk, Collision, Forcing, Guo, Lattice, NoForce, Solver, Threads, Trt, Vec2};
+use lbm_core::{
+    Bgk, Collision, Forcing, Guo, Lattice, NoForce, PdfField, Solver, Threads, Trt, Vec2,
+};
 use std::hint::black_box;
 
 const SIZES: [(usize, usize); 3] = [(600, 60), (2000, 1000), (4000, 2000)];
@@ -55,7 +58,10 @@ fn bench_kind<C: Collision, F: Forcing>(
 
 fn roofline(c: &mut Criterion) {
     let (nx, ny) = (4000usize, 2000usize);
-    let mut arrays: Vec<Vec<f64>> = (0..9).map(|_| vec![1.0; (nx + 2) * (ny + 2)]).collect();
+    // The kernel's own population storage (nine arrays, huge pages, staggered), all nine
+    // streams updated simultaneously row by row as the AA step does (stream.c's `update9`).
+    let mut field = PdfField::new(&Lattice::periodic(nx, ny));
+    let w = field.stride();
     let mut g = c.benchmark_group("roofline_update9");
     g.throughput(Throughput::Elements((nx * ny) as u64));
     for threads in [1usize, 2] {
@@ -65,10 +71,38 @@ fn roofline(c: &mut Criterion) {
                 b.iter(|| {
                     use rayon::prelude::*;
                     let scale = black_box(1.000_000_1);
-                    for a in arrays.iter_mut() {
-                        a.par_chunks_mut(1 << 15)
-                            .for_each(|c| c.iter_mut().for_each(|v| *v *= scale));
-                    }
+                    let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = field.arrays_mut();
+                    (
+                        a0.par_chunks_mut(w),
+                        a1.par_chunks_mut(w),
+                        a2.par_chunks_mut(w),
+                        a3.par_chunks_mut(w),
+                        a4.par_chunks_mut(w),
+                        a5.par_chunks_mut(w),
+                        a6.par_chunks_mut(w),
+                        a7.par_chunks_mut(w),
+                        a8.par_chunks_mut(w),
+                    )
+                        .into_par_iter()
+                        .with_min_len(4)
+                        .for_each(|(r0, r1, r2, r3, r4, r5, r6, r7, r8)| {
+                            let n = r0.len();
+                            let (r1, r2, r3, r4) =
+                                (&mut r1[..n], &mut r2[..n], &mut r3[..n], &mut r4[..n]);
+                            let (r5, r6, r7, r8) =
+                                (&mut r5[..n], &mut r6[..n], &mut r7[..n], &mut r8[..n]);
+                            for i in 0..n {
+                                r0[i] *= scale;
+                                r1[i] *= scale;
+                                r2[i] *= scale;
+                                r3[i] *= scale;
+                                r4[i] *= scale;
+                                r5[i] *= scale;
+                                r6[i] *= scale;
+                                r7[i] *= scale;
+                                r8[i] *= scale;
+                            }
+                        });
                 })
             })
         });
