@@ -268,6 +268,20 @@ impl<W: WeightFunction> Kernel for Mls<W> {
         let mut p = [Vector3::zeros(); 9];
         let mut nodes = [0usize; 9];
         let mut a = Matrix3::zeros();
+        // the three x-factors of the tensor-product weight, computed once (not once per row)
+        let mut wxs = [0.0; 3];
+        let mut dwxs = [0.0; 3];
+        for (a_, (wx, dwx_)) in (-1..=1).zip(wxs.iter_mut().zip(dwxs.iter_mut())) {
+            let dx = (cx + a_) as f64 - px;
+            let rx = dx.abs() / rw;
+            *wx = self.weight.weight(rx);
+            // ∂/∂X of w(|x_k − X|/r_w) = w'(r)·(−sign(dx))/r_w
+            *dwx_ = if grad.is_some() {
+                -self.weight.weight_derivative(rx) * dx.signum() / rw
+            } else {
+                0.0
+            };
+        }
         let mut k = 0;
         for b in -1..=1 {
             let yj = cy + b;
@@ -275,13 +289,14 @@ impl<W: WeightFunction> Kernel for Mls<W> {
             let ry = dy.abs() / rw;
             let wy = self.weight.weight(ry);
             // ∂/∂Y of w(|y_k − Y|/r_w) = w'(r)·(−sign(dy))/r_w
-            let dwy_ = -self.weight.weight_derivative(ry) * dy.signum() / rw;
-            for a_ in -1..=1 {
+            let dwy_ = if grad.is_some() {
+                -self.weight.weight_derivative(ry) * dy.signum() / rw
+            } else {
+                0.0
+            };
+            for (a_, (&wx, &dwx_)) in (-1..=1).zip(wxs.iter().zip(&dwxs)) {
                 let xi = cx + a_;
                 let dx = xi as f64 - px;
-                let rx = dx.abs() / rw;
-                let wx = self.weight.weight(rx);
-                let dwx_ = -self.weight.weight_derivative(rx) * dx.signum() / rw;
                 w[k] = wx * wy;
                 dwx[k] = dwx_ * wy;
                 dwy[k] = wx * dwy_;

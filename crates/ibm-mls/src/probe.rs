@@ -36,6 +36,24 @@ pub fn sample<K: Kernel>(
     Ok(sample_with(&st, &g, grid))
 }
 
+/// Interpolates the velocity only, `u(X) = Σ φ_k u_k` at point `x` \[lu\] (the `u` of [`sample`], bitwise, without
+/// the shape-function derivatives: cheaper, for advecting Lagrangian points). `index` names the point in errors.
+///
+/// # Errors
+/// As [`sample`].
+pub fn sample_velocity<K: Kernel>(
+    kernel: &K,
+    grid: &GridView<'_>,
+    index: usize,
+    x: Pt2,
+) -> Result<Vec2, IbmError> {
+    grid.validate()?;
+    grid.shape.validate(K::WIDTH, K::NAME)?;
+    let mut st = Stencil::default();
+    kernel.build(index, x, &grid.shape, &mut st, None)?;
+    Ok(st.iter().fold(Vec2::zeros(), |u, (k, p)| u + grid.u[k] * p))
+}
+
 #[inline]
 fn sample_with(st: &Stencil, g: &StencilGradient, grid: &GridView<'_>) -> FieldSample {
     let n = st.len();

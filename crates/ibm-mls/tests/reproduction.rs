@@ -5,7 +5,7 @@
 
 use ibm_mls::{
     CS2, GridShape, GridView, Kernel, MlsCubic, MlsExponential, Peskin4, Pt2, Roma3, Stencil,
-    StencilGradient, Vec2, sample,
+    StencilGradient, Vec2, sample, sample_velocity,
 };
 use proptest::prelude::*;
 
@@ -200,6 +200,13 @@ proptest! {
             prop_assert!((s.pressure - CS2 * rho(x.x, x.y)).abs() < 1e-10, "p(X) = {}", s.pressure);
             let exact = ibm_mls::Mat2::new(c[1], c[2], c[4], c[5]);
             prop_assert!((s.grad_u - exact).abs().max() < 1e-9, "∇u = {:?}, exact {:?}", s.grad_u, exact);
+        }
+        // the velocity-only sampler is the same interpolation, bitwise, for every kernel
+        prop_assert_eq!(sample_velocity(&MlsExponential::default(), &grid, 0, x).unwrap(), sample(&MlsExponential::default(), &grid, 0, x).unwrap().u);
+        prop_assert_eq!(sample_velocity(&MlsCubic::default(), &grid, 0, x).unwrap(), sample(&MlsCubic::default(), &grid, 0, x).unwrap().u);
+        if interior(x, 1.0) {
+            prop_assert_eq!(sample_velocity(&Roma3, &grid, 0, x).unwrap(), sample(&Roma3, &grid, 0, x).unwrap().u);
+            prop_assert_eq!(sample_velocity(&Peskin4, &grid, 0, x).unwrap(), sample(&Peskin4, &grid, 0, x).unwrap().u);
         }
     }
 }

@@ -2,7 +2,7 @@
 //! [`ibm_mls::GridForceMut`], and field sampling with probe points clamped into the domain.
 
 use crate::error::CasesError;
-use ibm_mls::{FieldSample, GridShape, GridView, Kernel, Pt2};
+use ibm_mls::{FieldSample, GridShape, GridView, Kernel, Pt2, Vec2};
 use lbm_core::Lattice;
 
 /// The IBM grid shape of an lbm-core lattice (same indexing `j·nx + i`, same periodicity).
@@ -41,6 +41,25 @@ pub fn sample_clamped<K: Kernel>(
     x: Pt2,
 ) -> Result<FieldSample, CasesError> {
     ibm_mls::sample(kernel, grid, index, clamp_into(&grid.shape, x)).map_err(|e| {
+        CasesError::Physics {
+            stage: "field sampling",
+            message: e.to_string(),
+        }
+    })
+}
+
+/// Interpolates the velocity only at `x` (clamped into the domain): the `u` of [`sample_clamped`], bitwise,
+/// without the shape-function derivatives ([`ibm_mls::sample_velocity`]).
+///
+/// # Errors
+/// [`CasesError::Physics`] with the IBM error (e.g. an ill-conditioned stencil).
+pub fn velocity_clamped<K: Kernel>(
+    kernel: &K,
+    grid: &GridView<'_>,
+    index: usize,
+    x: Pt2,
+) -> Result<Vec2, CasesError> {
+    ibm_mls::sample_velocity(kernel, grid, index, clamp_into(&grid.shape, x)).map_err(|e| {
         CasesError::Physics {
             stage: "field sampling",
             message: e.to_string(),

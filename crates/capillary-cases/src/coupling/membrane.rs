@@ -13,7 +13,7 @@
 //!   (a growing oscillation of the vertex velocities, seen for the cell alone and the particle alone), so it
 //!   is kept selectable for investigation only.
 
-use super::grid::{probe_loads_clamped, sample_clamped};
+use super::grid::{probe_loads_clamped, velocity_clamped};
 use crate::error::CasesError;
 use ibm_mls::{Element, GridView, Kernel, LagrangianBody, MarkerForcing, Pt2, Vec2};
 use membrane::Membrane;
@@ -171,7 +171,7 @@ impl MembraneBody {
         self.scratch_x.copy_from_slice(self.membrane.positions());
         for _ in 0..s {
             for (v, x) in self.scratch_x.iter_mut().enumerate() {
-                *x += sample_clamped(kernel, grid, v, *x)?.u * h;
+                *x += velocity_clamped(kernel, grid, v, *x)? * h;
             }
         }
         self.membrane
@@ -245,7 +245,7 @@ impl MembraneBody {
             .zip(self.u_vertices.iter_mut())
             .enumerate()
         {
-            *u = sample_clamped(kernel, grid, v, *x)?.u;
+            *u = velocity_clamped(kernel, grid, v, *x)?;
         }
         let rep = self
             .membrane
