@@ -10,7 +10,9 @@
 //! using graphics processors*, ICPP): an even step reads and writes each node's own slots
 //! (writing f*_i into the slot of ī), an odd step reads from and writes to the neighbours. Each
 //! step therefore moves 9 reads + 9 writes of f64 per node (144 B) with no write-allocate
-//! traffic, the minimum for D2Q9 in double precision.
+//! traffic, the minimum for D2Q9 in double precision. On Linux the storage is allocated with
+//! `madvise(MADV_HUGEPAGE)` (2 MiB pages: 18 streams over hundreds of MiB otherwise miss the TLB
+//! on every 4 KiB page; measured +10–15 % on 4000 × 2000, docs/performance.md).
 //!
 //! Because the storage location of a population depends on the parity of the step counter, all
 //! access from outside the kernel goes through [`PdfField::get`], [`PdfField::set`] (the

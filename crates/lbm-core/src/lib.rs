@@ -15,7 +15,9 @@
 //!   periodic axes.
 //! * **Kernel**: fused collide–stream, in-place AA pattern, structure of arrays, vectorised along
 //!   rows and parallel over rows with rayon ([`Threads`]); 144 B of memory traffic per node update,
-//!   no allocation per step; serial and parallel runs are bitwise identical.
+//!   no allocation per step; serial and parallel runs are bitwise identical. On Linux the
+//!   population storage asks for transparent huge pages, and large lattices are streamed with
+//!   software prefetches ([`Solver::set_prefetch_min_bytes`]); both change no value.
 //! * **Macroscopic fields**: density, pressure, velocity, deviatoric stress from the
 //!   non-equilibrium populations (with the force correction).
 //! * **Errors** ([`LbmError`]): τ out of range, Mach number too high, density outside the weakly
