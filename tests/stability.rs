@@ -164,7 +164,7 @@ fn long_run(steps: u64) {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// Map 2: cell alone (N_H = 16, Re_sim = 0.1), membrane capillary number against τ.
+// Map 2: cell alone (N_H = 16, Re_sim = 0.05, see base_scene), membrane capillary number against τ.
 
 fn cell(tau: f64, ca: f64) -> Outcome {
     let mut cfg = base_scene("cell_alone", 16);
@@ -182,9 +182,9 @@ fn ca_upper_edge_inside_runs_outside_is_refused() {
 
 #[test]
 fn ca_lower_edge_seed_value_runs_stiffer_is_refused_naming_ca() {
-    // inside: the seed's Ca = 1e-3 (K_s = ν u_max/Ca = 0.174 lu <= 0.2) holds its area to 5 %
+    // inside: the seed's Ca = 1e-3 (K_s = ν u_max/Ca = 0.087 lu <= 0.1 at Re 0.05) holds its area to 5 %
     assert_stable(&cell(1.0, 1e-3), "cell Ca = 1e-3, τ = 1");
-    // just outside: Ca = 8e-4 (K_s = 0.217 > 0.2, the explicit-coupling bound of capillary-cases) is refused
+    // just outside: Ca = 8e-4 (K_s = 0.109 > 0.1, the explicit-coupling bound of capillary-cases) is refused
     assert_refused(&cell(1.0, 8e-4), "cell.ca", "cell Ca = 8e-4, τ = 1");
     assert_refused(&cell(1.0, 1e-6), "cell.ca", "cell Ca = 1e-6, τ = 1");
 }

@@ -122,6 +122,11 @@ pub fn base_scene(name: &str, n_h: usize) -> SceneConfig {
         .and_then(|e| e.config())
         .unwrap_or_else(|e| panic!("registered scene {name}: {e}"));
     cfg.lattice.n_h = n_h;
+    if cfg.cell.is_some() && n_h < 28 {
+        // keep the seed's Ca = 1e-3 inside the explicit membrane bound K_s = ν u_max/Ca <= 0.1 on coarse grids:
+        // at N_H = 16, τ = 1 the registered Re 0.1 gives K_s = 0.174, Re 0.05 gives 0.087
+        cfg.lattice.simulated_re = Some(0.05);
+    }
     cfg.output.png = false;
     cfg.output.vtk = false;
     cfg

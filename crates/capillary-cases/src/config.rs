@@ -12,7 +12,7 @@
 //! ```
 //! use capillary_cases::config::SceneConfig;
 //! let cfg = SceneConfig::from_toml_str(capillary_cases::DEFAULT_SCENE_TOML, "<embedded>").unwrap();
-//! assert_eq!(cfg.name, "cell_over_adhering_particle");
+//! assert_eq!(cfg.name, "cell_over_soft_particle");
 //! cfg.validate().unwrap();
 //! ```
 

@@ -54,6 +54,7 @@ pub mod table;
 
 pub use error::CasesError;
 
-/// The default scene of `capillary run`, embedded: a circular cell over a rigid adhering particle, h/b = 0.25
-/// (the soft particle of the same scene, `cell_over_soft_particle`, is still experimental; see the README).
-pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/cell_over_adhering_particle.toml");
+/// The default scene of `capillary run`, embedded: a circular cell over a soft adhering particle, h/b = 0.25
+/// (`cell_over_soft_particle`; its numerical settings and their measured limits are in the TOML header and the
+/// crate README).
+pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/cell_over_soft_particle.toml");

@@ -144,9 +144,12 @@ pub fn ligand_count(cfg: &SceneConfig, conv: &UnitConverter) -> usize {
 pub const SCENE_INV_TAU_LIMIT: f64 = 10.0 + 1e-9; // τ = 0.6 itself is accepted (rounding slack)
 /// Limit on the developed Poiseuille density drop `24ν u_max L/H²` (lattice units) \[–\].
 pub const DENSITY_DROP_LIMIT: f64 = 0.05;
-/// Limit on the membrane stiffness `K_s = ν u_max/Ca` in lattice units under the explicit coupling (measured
-/// unstable from 0.35, stable at 0.17; docs/stability.md).
-pub const EXPLICIT_KS_LIMIT: f64 = 0.2;
+/// Limit on the membrane stiffness `K_s = ν u_max/Ca` in lattice units under the explicit coupling. Measured on
+/// full runs to t·u_max/H = 5 (docs/stability.md, "Explicit membrane bound"): a circular cell alone at N_H = 30,
+/// τ = 1 runs at K_s = 0.093, self-intersects at t·u_max/H ≈ 2.6 at 0.111 and before 0.5 at 0.139 (the earlier bound
+/// 0.2 came from 3000-step runs). Two membranes within a kernel width of each other need about half of it (the soft
+/// default scene oscillates with period 2 at K_s = 0.093 and runs at 0.046).
+pub const EXPLICIT_KS_LIMIT: f64 = 0.1;
 /// Limit on the area-penalty stiffness `K_a = k_a p_ref P/A` in lattice units under the explicit coupling
 /// (measured stable at 0.9, unstable at 1.8).
 pub const EXPLICIT_KA_LIMIT: f64 = 1.0;
@@ -225,7 +228,7 @@ pub fn stability_numbers(
             field: ca_field,
             value: conv.membrane_stiffness_from_ca(ca)?,
             limit: EXPLICIT_KS_LIMIT,
-            reason: "explicit force coupling is unstable for K_s >= 0.35 at τ = 0.6–2 (measured, docs/stability.md)",
+            reason: "cell alone, τ = 1, to t* = 5: K_s = 0.093 runs, 0.111 and 0.139 self-intersect (measured, docs/stability.md); two membranes in contact need about half",
             remedy: "raise the Ca, or lower lattice.simulated_re or lattice.tau",
             enforced: true,
         });

@@ -10,6 +10,7 @@ fn short_cfg() -> SceneConfig {
         .config()
         .unwrap();
     c.lattice.n_h = 24;
+    c.lattice.simulated_re = Some(0.05); // K_s = ν u_max/Ca ≤ table::EXPLICIT_KS_LIMIT at N_H = 24
     c.run.t_end = 0.03;
     c.run.sample_every = 0.002;
     c.run.vtk_every = 0.01;

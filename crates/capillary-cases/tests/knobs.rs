@@ -1,15 +1,16 @@
 //! The accuracy/cost knobs of a scene configuration reach the physics: collision operator, IB kernel, forcing
 //! iterations, spreading, load method, and the soft particle's numerical lift (config.rs docs).
 
-use capillary_cases::DEFAULT_SCENE_TOML;
 use capillary_cases::config::{KernelKind, LoadMethod, ParticleMechanics, SceneConfig};
 use capillary_cases::coupling::fluid::{CollisionKind, Fluid};
 use capillary_cases::coupling::kernel::SceneKernel;
 use capillary_cases::scene::{BuildOptions, Particle, Scene};
 
 fn cfg(edit: &str) -> SceneConfig {
-    // append overrides as TOML so the test also covers the field names users write
-    cfg_from(DEFAULT_SCENE_TOML, edit)
+    // append overrides as TOML so the test also covers the field names users write; the rigid adhering
+    // particle's scene (the knobs below act on rigid bodies)
+    let e = capillary_cases::scenes::find("cell_over_adhering_particle").unwrap();
+    cfg_from(e.toml, edit)
 }
 
 fn soft_cfg() -> SceneConfig {
@@ -116,7 +117,9 @@ fn every_kernel_runs_a_few_coupled_steps() {
         KernelKind::Roma3,
         KernelKind::Peskin4,
     ] {
-        let mut c = cfg("[lattice]\nn_h = 16\n[particle]\naspect_ratio = 0.75\n");
+        // Re 0.05: K_s = ν u_max/Ca = 0.087 at N_H = 16, inside the explicit membrane bound
+        let mut c =
+            cfg("[lattice]\nn_h = 16\nsimulated_re = 0.05\n[particle]\naspect_ratio = 0.75\n");
         c.ibm.kernel = k;
         let mut s = Scene::build(&c, &BuildOptions::default()).unwrap();
         for _ in 0..20 {

@@ -8,6 +8,7 @@ fn every_registered_scene_runs_50_steps_with_finite_fields() {
     for e in SCENES {
         let mut cfg = e.config().unwrap();
         cfg.lattice.n_h = 24;
+        cfg.lattice.simulated_re = Some(0.05); // K_s = ν u_max/Ca ≤ table::EXPLICIT_KS_LIMIT at N_H = 24
         let t0 = std::time::Instant::now();
         let mut s = Scene::build(&cfg, &BuildOptions::default())
             .unwrap_or_else(|err| panic!("{}: {err}", e.name));
@@ -68,6 +69,7 @@ fn soft_particle_with_exact_bending_builds_and_steps() {
         capillary_cases::config::BendingLaw::Exact
     );
     cfg.lattice.n_h = 24;
+    cfg.lattice.simulated_re = Some(0.05); // K_s = ν u_max/Ca ≤ table::EXPLICIT_KS_LIMIT at N_H = 24
     let mut s = Scene::build(&cfg, &BuildOptions::default()).unwrap();
     for _ in 0..20 {
         s.step().unwrap();

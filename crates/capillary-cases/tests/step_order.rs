@@ -9,6 +9,7 @@ fn stages_run_in_the_documented_order_and_force_is_cleared_once_per_step() {
     for e in SCENES {
         let mut cfg = e.config().unwrap();
         cfg.lattice.n_h = 24;
+        cfg.lattice.simulated_re = Some(0.05); // K_s = ν u_max/Ca ≤ table::EXPLICIT_KS_LIMIT at N_H = 24
         let mut s = Scene::build(&cfg, &BuildOptions::default()).unwrap();
         s.record_stages(true);
         let clears0 = s.force_clears();
@@ -59,6 +60,7 @@ fn a_scene_builds_only_the_parts_it_needs() {
             .config()
             .unwrap();
         c.lattice.n_h = 24;
+        c.lattice.simulated_re = Some(0.05); // K_s = ν u_max/Ca ≤ table::EXPLICIT_KS_LIMIT at N_H = 24
         Scene::build(&c, &BuildOptions::default()).unwrap()
     };
     let ch = get("channel_poiseuille");
@@ -74,6 +76,7 @@ fn a_scene_builds_only_the_parts_it_needs() {
         .config()
         .unwrap();
     c.lattice.n_h = 24;
+    c.lattice.simulated_re = Some(0.05); // K_s = ν u_max/Ca ≤ table::EXPLICIT_KS_LIMIT at N_H = 24
     c.particle.as_mut().unwrap().mechanics = capillary_cases::config::ParticleMechanics::Fixed;
     let fixed = Scene::build(&c, &BuildOptions::default()).unwrap();
     assert!(
@@ -95,6 +98,7 @@ fn plain_channel_holds_the_poiseuille_profile() {
         .config()
         .unwrap();
     cfg.lattice.n_h = 24;
+    cfg.lattice.simulated_re = Some(0.05); // K_s = ν u_max/Ca ≤ table::EXPLICIT_KS_LIMIT at N_H = 24
     let mut s = Scene::build(&cfg, &BuildOptions::default()).unwrap();
     for _ in 0..2000 {
         s.step().unwrap();

@@ -74,6 +74,7 @@ fn bullet_cell_is_prerelaxed_once_and_cached() {
         .config()
         .unwrap();
     cfg.lattice.n_h = 20;
+    cfg.lattice.simulated_re = Some(0.05); // K_s = ν u_max/Ca ≤ table::EXPLICIT_KS_LIMIT at N_H = 20
     cfg.run.t_end = 0.01;
     cfg.run.sample_every = 0.005;
     {

@@ -33,16 +33,16 @@ impl SceneEntry {
 /// All registered scenes; the first is the CLI's default.
 pub const SCENES: &[SceneEntry] = &[
     SceneEntry {
-        name: "cell_over_adhering_particle",
-        summary: "circular cell (Ca = 1e-3) passing a rigid adhering particle (σ̃ = 1), h/b = 0.25 (default)",
-        kind: SceneKind::CellOverParticle,
-        toml: include_str!("../../scenes/cell_over_adhering_particle.toml"),
-    },
-    SceneEntry {
         name: "cell_over_soft_particle",
-        summary: "circular cell passing a soft adhering particle, h/b = 0.25 (experimental: the particle slides and detaches, the run diverges at t* ≈ 4)",
+        summary: "circular cell (Ca = 1e-3) passing a soft adhering particle (Ca = 1e-3, σ̃ = 1), h/b = 0.25 (default)",
         kind: SceneKind::CellOverParticle,
         toml: include_str!("../../scenes/cell_over_soft_particle.toml"),
+    },
+    SceneEntry {
+        name: "cell_over_adhering_particle",
+        summary: "circular cell (Ca = 1e-3) passing a rigid adhering particle (σ̃ = 1), h/b = 0.25 (the accuracy–cost atlas's scene)",
+        kind: SceneKind::CellOverParticle,
+        toml: include_str!("../../scenes/cell_over_adhering_particle.toml"),
     },
     SceneEntry {
         name: "channel_poiseuille",
