@@ -193,9 +193,56 @@ pub enum CellShape {
     Parachute,
 }
 
+impl CellShape {
+    /// Default `cell.marker_spacing` (element length over Δx) of this shape \[assumption, measured at N_H = 30,
+    /// τ = 1, Re_sim = 0.1, MLS exponential kernel, Ca = 10⁻³\]: 0.5 for circular and bullet cells, 1.0 for
+    /// biconcave and parachute cells.
+    ///
+    /// Why the biconcave section needs coarser markers: at 0.5Δx (and 0.75Δx) its chain self-intersects in the
+    /// cell-alone run, edges two apart crossing after about 3 800 steps (t·u_max/H = 0.07; 0.75Δx: t·u_max/H ≈ 1.0).
+    /// The growing mode is tangential (adjacent edges strained in opposite senses, |l/l₀ − 1| growing ×2.5 per
+    /// 100 steps), i.e. an explicit-coupling stiffness instability of the sub-grid spring modes, not a zero-energy
+    /// bending mode: it is unchanged by exact bending about the biconcave reference (`bending_ratio` 0.003 and 0.03
+    /// fail at the same step, 0.3 earlier), it disappears with a softer membrane (Ca = 2·10⁻³) or a smoother kernel
+    /// (`roma3`, `peskin4`), and at 1Δx the cell alone runs to t·u_max/H = 5 (crate README, Known limitations).
+    /// The circle at 0.25Δx fails the same way; at 0.5Δx it runs.
+    pub fn default_marker_spacing(self) -> f64 {
+        match self {
+            CellShape::Circular | CellShape::Bullet => 0.5,
+            CellShape::Biconcave | CellShape::Parachute => 1.0,
+        }
+    }
+
+    /// Default `(cell.bending_ratio, cell.bending_law)` of this shape: `(0, seed)` (the study's k_b = 0) for
+    /// circular and bullet cells, `(0.05, exact)` for biconcave and parachute cells \[assumption, measured at
+    /// N_H = 30 with 1Δx markers\].
+    ///
+    /// Why the biconcave section needs bending although the study has none: a chain of springs at fixed enclosed
+    /// area whose perimeter exceeds the circle's for that area (reduced area 0.461) is a mechanism, it has
+    /// zero-energy shape changes (the circle, the largest area for its perimeter, has none). Without bending the
+    /// biconcave cell stays intact (cell alone and over a fixed h/b = 1 particle to t·u_max/H = 5) but crumples at
+    /// the marker scale where its membrane is compressed (the rear of the cell, a cusp near a fold by
+    /// t·u_max/H = 5 over the particle). Exact bending about the biconcave reference angles with
+    /// `k_b = 0.05 k_s Δx`, i.e. a continuum modulus κ = k_b ℓ₀ = 0.05 k_s Δx² (κ/(k_s R²) = 2.6·10⁻⁴ at R = 14Δx,
+    /// about ten times below a red cell's ≈ 3·10⁻³), keeps the outline smooth. It does not cure the 0.5Δx
+    /// instability ([`CellShape::default_marker_spacing`]). The exact law is used because the study's law is not
+    /// an energy gradient.
+    pub fn default_bending(self) -> (f64, BendingLaw) {
+        match self {
+            CellShape::Circular | CellShape::Bullet => (0.0, BendingLaw::Seed),
+            CellShape::Biconcave | CellShape::Parachute => (0.05, BendingLaw::Exact),
+        }
+    }
+}
+
 /// Deformable cell (physics.md §1.1, §6.1–6.2).
+///
+/// Deserialised through a private mirror so that an absent `marker_spacing`, `bending_ratio` or `bending_law` takes
+/// the shape's default ([`CellShape::default_marker_spacing`], [`CellShape::default_bending`]);
+/// [`CellConfig::default`] is the circular cell. A Rust caller that changes `shape` should call
+/// [`CellConfig::apply_shape_defaults`] (or set those fields) too.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(from = "CellConfigToml")]
 pub struct CellConfig {
     /// Shape; default circular.
     pub shape: CellShape,
@@ -205,18 +252,91 @@ pub struct CellConfig {
     pub phys_center: [f64; 2],
     /// Capillary number `Ca = ρ ν u_max / k_s` \[–\]; seed 10⁻³, accepted (0, 1].
     pub ca: f64,
-    /// Bending constant of the study's law (physics.md §6.1, `k_b` a force) over `k_s Δx` \[–\]; seed 0 (no
-    /// bending). Note: this ratio is per lattice spacing, so it does not stay fixed when `n_h` changes.
+    /// Bending constant `k_b` over `k_s Δx` \[–\] of the law `bending_law` (physics.md §6.1); seed 0 (no
+    /// bending). Default by shape ([`CellShape::default_bending`]): 0 for circular/bullet cells, 0.05 (exact law)
+    /// for biconcave/parachute cells \[assumption\]. Note: this ratio is per lattice spacing, so it does not stay
+    /// fixed when `n_h` changes.
     pub bending_ratio: f64,
+    /// Bending law of the cell when `bending_ratio > 0` (physics.md §6.1, §10.5); default by shape: `seed` (the
+    /// study's force law, `k_b = bending_ratio·k_s·Δx` a force) for circular/bullet cells, `exact` for
+    /// biconcave/parachute cells. `exact` is −∇ of `E = ½ k_b Σ (θ − θ₀)²` about the
+    /// stress-free reference turning angles θ₀ (the circle or the biconcave section), `k_b` an energy
+    /// (`membrane::ExactBending`). Both laws bend about the reference curvature, not about a straight line.
+    pub bending_law: BendingLaw,
     /// Area-penalty coefficient `k_a` \[–\] (physics.md §6.1); seed 1.
     pub area_penalty: f64,
     /// Body over fluid density \[–\]; seed 1 (neutrally buoyant).
     pub density_ratio: f64,
-    /// Target element length over `Δx` \[–\]; accepted 0.25–1.75, default 0.5 \[assumption: at 1Δx the cell
-    /// buckles at the marker scale (two elements cross) while squeezing past the particle, t·u_max/H ≈ 2.9\].
+    /// Target element length over `Δx` \[–\]; accepted 0.25–1.75. Default by shape
+    /// ([`CellShape::default_marker_spacing`]): 0.5 for circular/bullet cells \[assumption: at 1Δx the circular
+    /// cell buckles at the marker scale (two elements cross) while squeezing past the particle, t·u_max/H ≈ 2.9\],
+    /// 1.0 for biconcave/parachute cells \[assumption: at 0.5Δx and 0.75Δx the biconcave chain self-intersects\].
     pub marker_spacing: f64,
     /// Relaxation time in `t u_max/H` for the bullet/parachute pre-run \[–\]; default 2 \[assumption\].
     pub relax_time: f64,
+}
+
+/// TOML mirror of [`CellConfig`] with an optional marker spacing (filled from the shape).
+#[derive(Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct CellConfigToml {
+    shape: CellShape,
+    phys_diameter: f64,
+    phys_center: [f64; 2],
+    ca: f64,
+    bending_ratio: Option<f64>,
+    bending_law: Option<BendingLaw>,
+    area_penalty: f64,
+    density_ratio: f64,
+    marker_spacing: Option<f64>,
+    relax_time: f64,
+}
+
+impl Default for CellConfigToml {
+    fn default() -> Self {
+        let c = CellConfig::default();
+        Self {
+            shape: c.shape,
+            phys_diameter: c.phys_diameter,
+            phys_center: c.phys_center,
+            ca: c.ca,
+            bending_ratio: None,
+            bending_law: None,
+            area_penalty: c.area_penalty,
+            density_ratio: c.density_ratio,
+            marker_spacing: None,
+            relax_time: c.relax_time,
+        }
+    }
+}
+
+impl From<CellConfigToml> for CellConfig {
+    fn from(t: CellConfigToml) -> Self {
+        let (ratio, law) = t.shape.default_bending();
+        Self {
+            shape: t.shape,
+            phys_diameter: t.phys_diameter,
+            phys_center: t.phys_center,
+            ca: t.ca,
+            bending_ratio: t.bending_ratio.unwrap_or(ratio),
+            bending_law: t.bending_law.unwrap_or(law),
+            area_penalty: t.area_penalty,
+            density_ratio: t.density_ratio,
+            marker_spacing: t
+                .marker_spacing
+                .unwrap_or_else(|| t.shape.default_marker_spacing()),
+            relax_time: t.relax_time,
+        }
+    }
+}
+
+impl CellConfig {
+    /// Sets `marker_spacing`, `bending_ratio` and `bending_law` to the defaults of `self.shape`
+    /// ([`CellShape::default_marker_spacing`], [`CellShape::default_bending`]), as an absent TOML key would.
+    pub fn apply_shape_defaults(&mut self) {
+        self.marker_spacing = self.shape.default_marker_spacing();
+        (self.bending_ratio, self.bending_law) = self.shape.default_bending();
+    }
 }
 
 impl Default for CellConfig {
@@ -227,6 +347,7 @@ impl Default for CellConfig {
             phys_center: [5.0e-6, 3.75e-6],
             ca: 1.0e-3,
             bending_ratio: 0.0,
+            bending_law: BendingLaw::Seed,
             area_penalty: 1.0,
             density_ratio: 1.0,
             marker_spacing: 0.5,

@@ -219,9 +219,16 @@ impl Scene {
                     .map_err(|e| phys("cell membrane", e))?;
                 }
                 if c.bending_ratio > 0.0 {
-                    m.add_model(
-                        Bending::new(c.bending_ratio * k_s).map_err(|e| phys("cell bending", e))?,
-                    )
+                    let k_b = c.bending_ratio * k_s;
+                    match c.bending_law {
+                        crate::config::BendingLaw::Seed => {
+                            m.add_model(Bending::new(k_b).map_err(|e| phys("cell bending", e))?)
+                        }
+                        crate::config::BendingLaw::Exact => m.add_model(
+                            membrane::ExactBending::new(k_b)
+                                .map_err(|e| phys("cell bending", e))?,
+                        ),
+                    }
                     .map_err(|e| phys("cell membrane", e))?;
                 }
                 if matches!(c.shape, CellShape::Bullet | CellShape::Parachute) {

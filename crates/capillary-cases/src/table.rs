@@ -496,15 +496,31 @@ impl ParameterTable {
                 Some(("Ca = ρνu_max/k_s", c.ca)),
                 "seed",
             ));
-            rows.push(row(
-                "cell bending constant (study's law, a force)",
-                "k_b",
-                Some(conv.force_to_physical(c.bending_ratio * ks)),
-                "N",
-                Some(c.bending_ratio * ks),
-                Some(("k_b/(k_s Δx)", c.bending_ratio)),
-                "seed",
-            ));
+            let bending_source = if c.bending_ratio == 0.0 {
+                "seed"
+            } else {
+                "assumption"
+            };
+            rows.push(match c.bending_law {
+                crate::config::BendingLaw::Seed => row(
+                    "cell bending constant (study's law, a force)",
+                    "k_b",
+                    Some(conv.force_to_physical(c.bending_ratio * ks)),
+                    "N",
+                    Some(c.bending_ratio * ks),
+                    Some(("k_b/(k_s Δx)", c.bending_ratio)),
+                    bending_source,
+                ),
+                crate::config::BendingLaw::Exact => row(
+                    "cell bending constant (exact law, an energy)",
+                    "k_b",
+                    Some(conv.force_to_physical(c.bending_ratio * ks) * conv.dx()),
+                    "J",
+                    Some(c.bending_ratio * ks),
+                    Some(("k_b/(k_s Δx)", c.bending_ratio)),
+                    bending_source,
+                ),
+            });
             rows.push(row(
                 "cell area penalty",
                 "k_a",

@@ -1,0 +1,106 @@
+//! The biconcave cell alone (physics.md §1.1, §8) runs without self-intersection at N_H = 30 with its shape
+//! defaults (1Δx markers, exact bending 0.05 about the biconcave reference, `CellShape::default_marker_spacing`,
+//! `CellShape::default_bending`), and the 0.5Δx markers of the circular cell make it self-intersect (the failure
+//! those defaults cure, crate README "Known limitations").
+
+use capillary_cases::config::{BendingLaw, CellShape, SceneConfig};
+use capillary_cases::scene::{BuildOptions, Scene};
+
+const BICONCAVE_ALONE: &str = r#"
+name = "biconcave_alone"
+scene = "cell_alone"
+[cell]
+shape = "biconcave"
+"#;
+
+/// Steps `steps` times, checking the chain every 100 steps; returns the largest |A/A₀ − 1| seen, or the step
+/// and message of the first failure.
+fn run(cfg: &SceneConfig, steps: u64) -> Result<f64, (u64, String)> {
+    let mut s = Scene::build(cfg, &BuildOptions::default()).unwrap();
+    let a0 = s.cell.as_ref().unwrap().membrane.mesh().rest_area();
+    let mut worst: f64 = 0.0;
+    for k in 1..=steps {
+        s.step().map_err(|e| (k, e.to_string()))?;
+        if k % 100 == 0 {
+            let c = s.cell.as_ref().unwrap();
+            c.membrane
+                .check_geometry()
+                .map_err(|e| (k, e.to_string()))?;
+            let a = membrane::geometry::signed_area(c.vertices());
+            worst = worst.max((a / a0 - 1.0).abs());
+        }
+    }
+    Ok(worst)
+}
+
+#[test]
+fn biconcave_shape_defaults_are_one_lattice_spacing_and_exact_bending() {
+    let cfg = SceneConfig::from_toml_str(BICONCAVE_ALONE, "<test>").unwrap();
+    let c = cfg.cell.as_ref().unwrap();
+    assert_eq!(c.marker_spacing, 1.0, "biconcave default marker spacing");
+    assert_eq!(
+        (c.bending_ratio, c.bending_law),
+        (0.05, BendingLaw::Exact),
+        "biconcave default bending"
+    );
+    // explicit keys win over the shape defaults; circular cells keep the study's values
+    let mut text = BICONCAVE_ALONE.to_string();
+    text.push_str("marker_spacing = 0.75\nbending_ratio = 0.0\n");
+    let c = SceneConfig::from_toml_str(&text, "<test>")
+        .unwrap()
+        .cell
+        .unwrap();
+    assert_eq!((c.marker_spacing, c.bending_ratio), (0.75, 0.0));
+    let c = SceneConfig::from_toml_str(
+        &BICONCAVE_ALONE.replace("biconcave\"", "circular\""),
+        "<test>",
+    )
+    .unwrap()
+    .cell
+    .unwrap();
+    assert_eq!(
+        (c.marker_spacing, c.bending_ratio, c.bending_law),
+        (0.5, 0.0, BendingLaw::Seed)
+    );
+    assert_eq!(
+        CellShape::Parachute.default_bending(),
+        CellShape::Biconcave.default_bending()
+    );
+}
+
+#[test]
+fn biconcave_cell_alone_runs_20000_steps_intact_with_its_area() {
+    let cfg = SceneConfig::from_toml_str(BICONCAVE_ALONE, "<test>").unwrap();
+    let t0 = std::time::Instant::now();
+    let worst = run(&cfg, 20_000).unwrap_or_else(|(k, e)| {
+        panic!("biconcave cell alone (N_H = 30, shape defaults) failed at step {k}: {e}")
+    });
+    eprintln!(
+        "biconcave cell alone: 20 000 steps in {:.1} s, max |A/A0 - 1| = {worst:.3e}",
+        t0.elapsed().as_secs_f64()
+    );
+    assert!(
+        worst < 1e-3,
+        "biconcave enclosed area drift {worst:e} >= 1e-3 over 20 000 steps (area penalty k_a = 1, physics.md §9.4: \
+         k_a = 1 conserves the area of biconcave cells; measured 2e-5 to t·u_max/H = 5)"
+    );
+}
+
+#[test]
+fn biconcave_cell_at_half_lattice_spacing_self_intersects_without_the_cure() {
+    // the configuration before the shape defaults: 0.5Δx markers, no bending (measured: edges two apart cross at
+    // step 3 833). Bending does not cure it (crate README), so this pins why the default spacing is 1Δx.
+    let mut text = BICONCAVE_ALONE.to_string();
+    text.push_str("marker_spacing = 0.5\nbending_ratio = 0.0\n");
+    let cfg = SceneConfig::from_toml_str(&text, "<test>").unwrap();
+    match run(&cfg, 6_000) {
+        Ok(worst) => panic!(
+            "the 0.5Δx biconcave cell ran 6 000 steps intact (max |A/A0 - 1| = {worst:e}): the instability the \
+             shape defaults work around is gone, revisit CellShape::default_marker_spacing"
+        ),
+        Err((k, e)) => assert!(
+            e.contains("self-intersect"),
+            "0.5Δx biconcave failure at step {k} should be a self-intersection, got: {e}"
+        ),
+    }
+}
