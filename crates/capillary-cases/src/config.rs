@@ -214,23 +214,26 @@ impl CellShape {
     }
 
     /// Default `(cell.bending_ratio, cell.bending_law)` of this shape: `(0, seed)` (the study's k_b = 0) for
-    /// circular and bullet cells, `(0.05, exact)` for biconcave and parachute cells \[assumption, measured at
+    /// circular and bullet cells, `(0.01, exact)` for biconcave and parachute cells \[assumption, measured at
     /// N_H = 30 with 1Δx markers\].
     ///
-    /// Why the biconcave section needs bending although the study has none: a chain of springs at fixed enclosed
+    /// Why the biconcave section gets bending although the study has none: a chain of springs at fixed enclosed
     /// area whose perimeter exceeds the circle's for that area (reduced area 0.461) is a mechanism, it has
     /// zero-energy shape changes (the circle, the largest area for its perimeter, has none). Without bending the
     /// biconcave cell stays intact (cell alone and over a fixed h/b = 1 particle to t·u_max/H = 5) but crumples at
-    /// the marker scale where its membrane is compressed (the rear of the cell, a cusp near a fold by
-    /// t·u_max/H = 5 over the particle). Exact bending about the biconcave reference angles with
-    /// `k_b = 0.05 k_s Δx`, i.e. a continuum modulus κ = k_b ℓ₀ = 0.05 k_s Δx² (κ/(k_s R²) = 2.6·10⁻⁴ at R = 14Δx,
-    /// about ten times below a red cell's ≈ 3·10⁻³), keeps the outline smooth. It does not cure the 0.5Δx
-    /// instability ([`CellShape::default_marker_spacing`]). The exact law is used because the study's law is not
-    /// an energy gradient.
+    /// the marker scale where its membrane is compressed (over the particle: a cusp next to a fold by
+    /// t·u_max/H = 5). Exact bending about the biconcave reference angles with `k_b = 0.01 k_s Δx`, a continuum
+    /// modulus κ = k_b ℓ₀ = 0.01 k_s Δx² (κ/(k_s R²) = 5·10⁻⁵ at R = 14Δx, about 50 times below a red cell's
+    /// ≈ 3·10⁻³), keeps the outline free of cusps; δp max over the particle is 0.00190, 0.00201 and 0.00200 at
+    /// `bending_ratio` 0, 0.01 and 0.05. It is not a negligible perturbation for every shape: the circular cell
+    /// alone has δp max 0.0571 without bending, 0.0449 with exact bending 0.01 and 0.0204 with 0.05 (0.5Δx
+    /// markers), which is why circles keep the study's k_b = 0. Bending does not cure the 0.5Δx instability
+    /// ([`CellShape::default_marker_spacing`]). The exact law is used because the study's law is not an energy
+    /// gradient.
     pub fn default_bending(self) -> (f64, BendingLaw) {
         match self {
             CellShape::Circular | CellShape::Bullet => (0.0, BendingLaw::Seed),
-            CellShape::Biconcave | CellShape::Parachute => (0.05, BendingLaw::Exact),
+            CellShape::Biconcave | CellShape::Parachute => (0.01, BendingLaw::Exact),
         }
     }
 }
@@ -253,7 +256,7 @@ pub struct CellConfig {
     /// Capillary number `Ca = ρ ν u_max / k_s` \[–\]; seed 10⁻³, accepted (0, 1].
     pub ca: f64,
     /// Bending constant `k_b` over `k_s Δx` \[–\] of the law `bending_law` (physics.md §6.1); seed 0 (no
-    /// bending). Default by shape ([`CellShape::default_bending`]): 0 for circular/bullet cells, 0.05 (exact law)
+    /// bending). Default by shape ([`CellShape::default_bending`]): 0 for circular/bullet cells, 0.01 (exact law)
     /// for biconcave/parachute cells \[assumption\]. Note: this ratio is per lattice spacing, so it does not stay
     /// fixed when `n_h` changes.
     pub bending_ratio: f64,

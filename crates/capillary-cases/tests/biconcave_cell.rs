@@ -1,5 +1,5 @@
 //! The biconcave cell alone (physics.md §1.1, §8) runs without self-intersection at N_H = 30 with its shape
-//! defaults (1Δx markers, exact bending 0.05 about the biconcave reference, `CellShape::default_marker_spacing`,
+//! defaults (1Δx markers, exact bending 0.01 about the biconcave reference, `CellShape::default_marker_spacing`,
 //! `CellShape::default_bending`), and the 0.5Δx markers of the circular cell make it self-intersect (the failure
 //! those defaults cure, crate README "Known limitations").
 
@@ -40,7 +40,7 @@ fn biconcave_shape_defaults_are_one_lattice_spacing_and_exact_bending() {
     assert_eq!(c.marker_spacing, 1.0, "biconcave default marker spacing");
     assert_eq!(
         (c.bending_ratio, c.bending_law),
-        (0.05, BendingLaw::Exact),
+        (0.01, BendingLaw::Exact),
         "biconcave default bending"
     );
     // explicit keys win over the shape defaults; circular cells keep the study's values
@@ -80,9 +80,9 @@ fn biconcave_cell_alone_runs_20000_steps_intact_with_its_area() {
         t0.elapsed().as_secs_f64()
     );
     assert!(
-        worst < 1e-3,
-        "biconcave enclosed area drift {worst:e} >= 1e-3 over 20 000 steps (area penalty k_a = 1, physics.md §9.4: \
-         k_a = 1 conserves the area of biconcave cells; measured 2e-5 to t·u_max/H = 5)"
+        worst < 1e-4,
+        "biconcave enclosed area drift {worst:e} >= 1e-4 over 20 000 steps (area penalty k_a = 1, physics.md §9.4: \
+         k_a = 1 conserves the area of biconcave cells; measured max 5.4e-6 to t·u_max/H = 5)"
     );
 }
 

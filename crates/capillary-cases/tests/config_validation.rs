@@ -17,10 +17,13 @@ fn err_of(edit: impl FnOnce(&mut SceneConfig)) -> String {
 
 #[test]
 fn unknown_keys_are_rejected_with_their_name() {
-    let text = DEFAULT_SCENE_TOML.replace(
-        "ca = 1.0e-3\nbending_ratio = 0.0",
-        "ca = 1.0e-3\nbendin_ratio = 0.0",
+    // a typo in the [cell] section (deserialised through its shape-default mirror)
+    let text = DEFAULT_SCENE_TOML.replacen(
+        "phys_diameter = 7.0e-6",
+        "phys_diameter = 7.0e-6\nbendin_ratio = 0.0",
+        1,
     );
+    assert_ne!(text, DEFAULT_SCENE_TOML, "the typo must be injected");
     let e = SceneConfig::from_toml_str(&text, "x.toml")
         .unwrap_err()
         .to_string();
