@@ -5,6 +5,7 @@
 
 use capillary_cases::config::{BendingLaw, CellShape, SceneConfig};
 use capillary_cases::scene::{BuildOptions, Scene};
+use capillary_cases::sweep::SweepConfig;
 
 const BICONCAVE_ALONE: &str = r#"
 name = "biconcave_alone"
@@ -103,4 +104,31 @@ fn biconcave_cell_at_half_lattice_spacing_self_intersects_without_the_cure() {
             "0.5Δx biconcave failure at step {k} should be a self-intersection, got: {e}"
         ),
     }
+}
+
+#[test]
+fn study_sweep_cells_take_their_shape_defaults() {
+    // the sweep sets `cell.shape` on base scenes that leave spacing and bending unset
+    let cases = SweepConfig::study().unwrap().expand(None).unwrap();
+    let mut seen = [0usize; 4];
+    for c in cases.iter().filter_map(|c| c.cell.as_ref()) {
+        let expected = (
+            c.shape.default_marker_spacing(),
+            c.shape.default_bending().0,
+            c.shape.default_bending().1,
+        );
+        assert_eq!(
+            (c.marker_spacing, c.bending_ratio, c.bending_law),
+            expected,
+            "{:?} cell of the study sweep",
+            c.shape
+        );
+        seen[c.shape as usize] += 1;
+    }
+    assert!(
+        seen.iter().all(|&k| k > 0),
+        "every cell shape is in the sweep: {seen:?}"
+    );
+    assert_eq!(CellShape::Biconcave.default_marker_spacing(), 1.0);
+    assert_eq!(CellShape::Circular.default_marker_spacing(), 0.5);
 }
