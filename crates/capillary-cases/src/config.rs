@@ -223,8 +223,9 @@ impl CellShape {
     /// biconcave cell stays intact (cell alone and over a fixed h/b = 1 particle to t·u_max/H = 5) but crumples at
     /// the marker scale where its membrane is compressed (over the particle: a cusp next to a fold by
     /// t·u_max/H = 5). Exact bending about the biconcave reference angles with `k_b = 0.01 k_s Δx`, a continuum
-    /// modulus κ = k_b ℓ₀ = 0.01 k_s Δx² (κ/(k_s R²) = 5·10⁻⁵ at R = 14Δx, about 50 times below a red cell's
-    /// ≈ 3·10⁻³), keeps the outline free of cusps; δp max over the particle is 0.00190, 0.00201 and 0.00200 at
+    /// modulus κ = k_b ℓ₀ = 0.01 k_s Δx² (1.2·10⁻¹⁸ J at N_H = 30; κ/(k_s R²) = 5·10⁻⁵ at R = 14Δx, against
+    /// ≈ 3·10⁻³ for a red cell's κ ≈ 2·10⁻¹⁹ J and shear modulus ≈ 6·10⁻⁶ N/m \[literature values, not
+    /// re-checked\]: the study's k_s is ~300 times a red cell's), keeps the outline free of cusps; δp max over the particle is 0.00190, 0.00201 and 0.00200 at
     /// `bending_ratio` 0, 0.01 and 0.05. It is not a negligible perturbation for every shape: the circular cell
     /// alone has δp max 0.0571 without bending, 0.0449 with exact bending 0.01 and 0.0204 with 0.05 (0.5Δx
     /// markers), which is why circles keep the study's k_b = 0. Bending does not cure the 0.5Δx instability
