@@ -104,32 +104,25 @@ pub struct Preset {
     pub overrides: Vec<Override>,
 }
 
-/// The presets, coarsest first. Their values were chosen from the scene atlas (docs/accuracy-cost.md).
+/// The presets, coarsest first. Their values were chosen from the scene atlas (docs/accuracy-cost.md, measured on
+/// `cell_over_adhering_particle` at its simulated Re 0.1). They set the resolution only: the simulated Re a scene
+/// needs for the explicit membrane bound is the scene's (0.05 with a soft particle).
 pub fn presets() -> Vec<Preset> {
     vec![
         Preset {
             name: "draft",
-            summary: "quick look: the coarsest lattice of the atlas the default scene runs on",
-            overrides: vec![
-                Override::new("lattice.n_h", 28),
-                Override::new("lattice.simulated_re", 0.1),
-            ],
+            summary: "quick look: the coarsest lattice of the scene atlas (N_H = 28)",
+            overrides: vec![Override::new("lattice.n_h", 28)],
         },
         Preset {
             name: "default",
-            summary: "the configuration's own resolution (N_H = 30, simulated Re = 0.1): the study default",
-            overrides: vec![
-                Override::new("lattice.n_h", 30),
-                Override::new("lattice.simulated_re", 0.1),
-            ],
+            summary: "the registered scenes' resolution (N_H = 30)",
+            overrides: vec![Override::new("lattice.n_h", 30)],
         },
         Preset {
             name: "fine",
             summary: "reference quality: N_H = 38 (the atlas's finest scene level, its reference)",
-            overrides: vec![
-                Override::new("lattice.n_h", 38),
-                Override::new("lattice.simulated_re", 0.1),
-            ],
+            overrides: vec![Override::new("lattice.n_h", 38)],
         },
     ]
 }
@@ -137,9 +130,10 @@ pub fn presets() -> Vec<Preset> {
 /// Help text listing every preset and its overrides (kept equal to [`presets`] by a test).
 pub const PRESETS_HELP: &str = "Named set of overrides applied to the scene before validation \
 (measured error and cost: docs/accuracy-cost.md):
-  draft    lattice.n_h = 28, lattice.simulated_re = 0.1
-  default  lattice.n_h = 30, lattice.simulated_re = 0.1
-  fine     lattice.n_h = 38, lattice.simulated_re = 0.1";
+  draft    lattice.n_h = 28
+  default  lattice.n_h = 30
+  fine     lattice.n_h = 38
+Presets set the resolution only; each scene keeps its simulated Re (0.1, or 0.05 with a soft particle).";
 
 /// The preset called `name`.
 ///

@@ -413,10 +413,11 @@ pub struct ParticleConfig {
     pub density_ratio: f64,
     /// Capillary number of a soft particle \[–\]; seed 10⁻³ (ignored unless `mechanics = "soft"`).
     pub ca: f64,
-    /// Bending stiffness of a soft particle over `k_s Δx` \[–\]; default 1 \[assumption, physics.md §10.5: the
-    /// study does not give it. Measured: a rectangle with only stretching and area penalty has zero-energy shape
-    /// modes and shears with the flow (its downstream corner moves with the fluid, folding by t·u_max/H ≈ 0.4);
-    /// `bending_ratio = 1` with the exact law keeps it within 0.1 % of its area and perimeter to t·u_max/H = 0.5\].
+    /// Bending stiffness of a soft particle over `k_s Δx` \[–\]; default 0.5 \[assumption, physics.md §10.5: the
+    /// study does not give it. Measured at N_H = 30 with the exact law: a rectangle with only stretching and area
+    /// penalty has zero-energy shape modes and shears with the flow (its downstream corner moves with the fluid,
+    /// folding by t·u_max/H ≈ 0.4), 0.1 folds by 0.45; 1 holds the shape but the detached, tilting particle of the
+    /// default scene diverges at t·u_max/H ≈ 4–4.5; 0.5 runs that scene to t·u_max/H = 5 (crate README)\].
     pub bending_ratio: f64,
     /// Bending law of a soft particle; default `exact` (−∇ of ½k_b(θ − θ₀)², energy-consistent); `seed` is the
     /// study's force law (not a gradient; at `bending_ratio = 1` it lets the enclosed area grow).
@@ -447,7 +448,7 @@ impl Default for ParticleConfig {
             phys_gap: 12.5e-9,
             density_ratio: 1.1,
             ca: 1.0e-3,
-            bending_ratio: 1.0,
+            bending_ratio: 0.5,
             bending_law: BendingLaw::Exact,
             area_penalty: 1.0,
             marker_spacing: 0.5,
