@@ -256,7 +256,7 @@ fn ca_map(steps: u64) -> Map {
         .collect();
     Map {
         file: "stability_ca_tau.png",
-        title: format!("cell alone, N_H = 16, Re_sim = 0.1, {steps} steps: Ca vs τ"),
+        title: format!("cell alone, N_H = 16, Re_sim = 0.05, {steps} steps: Ca vs τ"),
         x_name: "τ",
         y_name: "Ca = ρνu_max/k_s",
         x_labels: taus.iter().map(|&t| fmt_g(t)).collect(),

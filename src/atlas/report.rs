@@ -71,8 +71,8 @@ fn metric_doc(problem: &str) -> &'static str {
             "Error: |δp_max − δp_max,ref|/δp_max,ref, with the reference the finest N_H of the ladder at the base \
              of every other knob (there is no analytic or published value at these resolutions: the study's \
              numbers are not reproduced, docs/validation.md). N_L(t) = bonds/N_L,0 at t·u_max/H = 2 and 5 and \
-             the detachment time are compared in absolute terms (N_L may be 0). Base: the default scene of \
-             `capillary run` (circular cell, Ca = 10⁻³, over a rigid adhering particle h/b = 0.25), N_H = 30, \
+             the detachment time are compared in absolute terms (N_L may be 0). Base: the registered scene \
+             `cell_over_adhering_particle` (circular cell, Ca = 10⁻³, over a rigid adhering particle h/b = 0.25), N_H = 30, \
              τ = 1, simulated Re = 0.1, to t·u_max/H = 5. Bond kinetics are stochastic (seeded): N_L and \
              t_detach differences include sampling noise."
         }
