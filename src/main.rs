@@ -14,7 +14,7 @@
 //! CPU/wall time, written as a CSV, a Markdown report and Pareto figures.
 //!
 //! Without a command, `capillary` does `capillary run` (so `cargo run --release` runs the default scene).
-//! `run` without a file runs the embedded default scene (a circular cell over a rigid adhering particle,
+//! `run` without a file runs the embedded default scene (a circular cell over a soft adhering particle,
 //! h/b = 0.25) and writes to `out/<scene>/`; a registered scene name (see `capillary scenes`) is accepted in
 //! place of a file. `sweep` without a file runs the study's matrix under `out/<sweep>/<case>/`, cases in
 //! parallel, skipping finished ones. Invalid input exits with status 2 and a message naming the field, its value
@@ -64,7 +64,7 @@ enum ProblemArg {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Run one scene (default: the embedded cell over a rigid adhering particle, h/b = 0.25).
+    /// Run one scene (default: the embedded cell over a soft adhering particle, h/b = 0.25).
     Run {
         /// Scene TOML file or registered scene name.
         scene: Option<String>,
