@@ -23,9 +23,10 @@ const LINE: usize = 8;
 const PREFETCH_DISTANCE: usize = 128;
 
 /// Hint the CPU to fetch the cache line holding `s[i]` into L1 (a no-op off x86-64). `i` must be
-/// in bounds; the hint itself never faults and changes no value.
+/// in bounds; the hint itself never faults and changes no value. Generic over the element type so
+/// that the populations (`f64`) and the force field (`Vec2`) share the one `unsafe` block.
 #[inline(always)]
-fn prefetch(s: &[f64], i: usize) {
+fn prefetch<T>(s: &[T], i: usize) {
     debug_assert!(i < s.len());
     #[cfg(target_arch = "x86_64")]
     #[allow(unsafe_code)]
@@ -44,23 +45,9 @@ fn prefetch(s: &[f64], i: usize) {
 #[inline(always)]
 fn prefetch_force(force: &[Vec2], i: usize) {
     if i + LINE <= force.len() {
-        prefetch_vec2(force, i);
-        prefetch_vec2(force, i + LINE / 2);
+        prefetch(force, i);
+        prefetch(force, i + LINE / 2);
     }
-}
-
-#[inline(always)]
-fn prefetch_vec2(force: &[Vec2], i: usize) {
-    debug_assert!(i < force.len());
-    #[cfg(target_arch = "x86_64")]
-    #[allow(unsafe_code)]
-    // SAFETY: as in `prefetch`: a hint on the address of an element of `force`.
-    unsafe {
-        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-        _mm_prefetch::<_MM_HINT_T0>(force.as_ptr().add(i).cast::<i8>());
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = (force, i);
 }
 
 /// Update one row. `force` is the row's body-force density (ignored unless `F::ENABLED`).
