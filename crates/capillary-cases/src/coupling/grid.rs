@@ -30,6 +30,13 @@ pub fn clamp_into(shape: &GridShape, x: Pt2) -> Pt2 {
     p
 }
 
+fn sampling_error(e: ibm_mls::IbmError) -> CasesError {
+    CasesError::Physics {
+        stage: "field sampling",
+        message: e.to_string(),
+    }
+}
+
 /// Samples ρ, p, u and ∇u at `x` (clamped into the domain) with `kernel`.
 ///
 /// # Errors
@@ -40,12 +47,7 @@ pub fn sample_clamped<K: Kernel>(
     index: usize,
     x: Pt2,
 ) -> Result<FieldSample, CasesError> {
-    ibm_mls::sample(kernel, grid, index, clamp_into(&grid.shape, x)).map_err(|e| {
-        CasesError::Physics {
-            stage: "field sampling",
-            message: e.to_string(),
-        }
-    })
+    ibm_mls::sample(kernel, grid, index, clamp_into(&grid.shape, x)).map_err(sampling_error)
 }
 
 /// Interpolates the velocity only at `x` (clamped into the domain): the `u` of [`sample_clamped`], bitwise,
@@ -59,12 +61,8 @@ pub fn velocity_clamped<K: Kernel>(
     index: usize,
     x: Pt2,
 ) -> Result<Vec2, CasesError> {
-    ibm_mls::sample_velocity(kernel, grid, index, clamp_into(&grid.shape, x)).map_err(|e| {
-        CasesError::Physics {
-            stage: "field sampling",
-            message: e.to_string(),
-        }
-    })
+    ibm_mls::sample_velocity(kernel, grid, index, clamp_into(&grid.shape, x))
+        .map_err(sampling_error)
 }
 
 /// Normal-probe hydrodynamic loads (physics.md §5.6, seed eqs. 14–15) with probe points clamped into the domain:
