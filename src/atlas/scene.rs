@@ -43,13 +43,22 @@ pub struct SceneOutcome {
 /// Registered scene the atlas measures.
 pub const BASE_SCENE: &str = "cell_over_adhering_particle";
 
-/// The base scene: [`BASE_SCENE`], no output.
+/// The base scene: [`BASE_SCENE`] with the study's cell bending k_b = 0, no output.
+///
+/// The atlas tables (docs/accuracy-cost.md) were measured with the study's k_b = 0 for the circular cell; the
+/// registered scene has since taken the shape default (exact bending 0.01,
+/// [`capillary_cases::config::CellShape::default_bending`]), so the atlas pins k_b = 0 to stay reproducible (its
+/// h/b = 0.25 particle does not squeeze the cell into the folds the default prevents).
 ///
 /// # Errors
 /// Parse errors of the embedded scene (none in a correct build).
 pub fn base_scene() -> Result<SceneConfig, AtlasError> {
     let entry = capillary_cases::scenes::find(BASE_SCENE)?;
     let mut c = SceneConfig::from_toml_str(entry.toml, BASE_SCENE)?;
+    if let Some(cell) = c.cell.as_mut() {
+        cell.bending_ratio = 0.0;
+        cell.bending_law = capillary_cases::config::BendingLaw::Seed;
+    }
     c.output.png = false;
     c.output.vtk = false;
     Ok(c)

@@ -213,27 +213,36 @@ impl CellShape {
         }
     }
 
-    /// Default `(cell.bending_ratio, cell.bending_law)` of this shape: `(0, seed)` (the study's k_b = 0) for
-    /// circular and bullet cells, `(0.01, exact)` for biconcave and parachute cells \[assumption, measured at
-    /// N_H = 30 with 1Δx markers\].
+    /// Default `(cell.bending_ratio, cell.bending_law)` of this shape: the exact law with a continuum bending
+    /// modulus `B = bending_ratio · k_s Δx²` of 0.005 k_s Δx² (circular, bullet) or 0.01 k_s Δx² (biconcave,
+    /// parachute), a numerical regularisation of the study's k_b = 0 that vanishes as Δx² under lattice refinement
+    /// \[assumption, measured at N_H = 30\]. With the default marker spacings (0.5Δx, 1Δx) both are a vertex
+    /// constant `k_b = B/ℓ₀ = 0.01 k_s Δx`, the value measured ([`crate::scene::bending_constant`]).
     ///
-    /// Why the biconcave section gets bending although the study has none: a chain of springs at fixed enclosed
-    /// area whose perimeter exceeds the circle's for that area (reduced area 0.461) is a mechanism, it has
-    /// zero-energy shape changes (the circle, the largest area for its perimeter, has none). Without bending the
-    /// biconcave cell stays intact (cell alone and over a fixed h/b = 1 particle to t·u_max/H = 5) but crumples at
-    /// the marker scale where its membrane is compressed (over the particle: a cusp next to a fold by
-    /// t·u_max/H = 5). Exact bending about the biconcave reference angles with `k_b = 0.01 k_s Δx`, a continuum
-    /// modulus κ = k_b ℓ₀ = 0.01 k_s Δx² (1.2·10⁻¹⁸ J at N_H = 30; κ/(k_s R²) = 5·10⁻⁵ at R = 14Δx, against
-    /// ≈ 3·10⁻³ for a red cell's κ ≈ 2·10⁻¹⁹ J and shear modulus ≈ 6·10⁻⁶ N/m \[literature values, not
-    /// re-checked\]: the study's k_s is ~300 times a red cell's), keeps the outline free of cusps; δp max over the particle is 0.00190, 0.00201 and 0.00200 at
-    /// `bending_ratio` 0, 0.01 and 0.05. It is not a negligible perturbation for every shape: the circular cell
-    /// alone has δp max 0.0571 without bending, 0.0449 with exact bending 0.01 and 0.0204 with 0.05 (0.5Δx
-    /// markers), which is why circles keep the study's k_b = 0. Bending does not cure the 0.5Δx instability
+    /// Why a cell gets bending although the study has none: a chain of springs with no bending has no resistance
+    /// to marker-scale folds where it is compressed, and nothing in the model sets their length. Measured at
+    /// N_H = 30 (τ = 1, Re_sim 0.1, MLS exponential kernel):
+    /// - the biconcave section (reduced area 0.461: its perimeter exceeds the circle's for its area) is a
+    ///   mechanism with zero-energy shape changes; without bending it crumples where compressed (over a fixed
+    ///   h/b = 1 particle: a cusp next to a fold by t·u_max/H = 5);
+    /// - circular and bullet cells squeezed over an h/b ≥ 0.5 particle (fixed h/b 0.75, 1; rigid h/b 0.5, 0.75;
+    ///   the circle of the same blockage) fold at the marker scale and stop with a self-intersection (circular
+    ///   over rigid h/b 0.5: at t·u_max/H = 2.20); lower simulated Re or 1Δx markers do not cure it, a vertex
+    ///   constant 0.003 k_s Δx delays it, 0.01 k_s Δx cures it (docs/reproduction.md).
+    ///
+    /// B = 0.005 k_s Δx² is 6·10⁻¹⁹ J at N_H = 30 (B/(k_s R²) = 2.6·10⁻⁵ at R = 14Δx, against ≈ 3·10⁻³ for a red
+    /// cell's κ ≈ 2·10⁻¹⁹ J and shear modulus ≈ 6·10⁻⁶ N/m \[literature values, not re-checked\]: the study's k_s
+    /// is ~300 times a red cell's). Its cost in accuracy: the circular cell alone (0.5Δx markers, N_H = 30) has
+    /// δp max 0.0571 without bending, 0.0560 at a vertex constant 0.003 k_s Δx, 0.0449 at 0.01 (the default) and
+    /// 0.0204 at 0.05; the biconcave cell over a fixed h/b = 1 particle 0.00190, 0.00201 and 0.00200 at 0, 0.01,
+    /// 0.05. Because the ratio is per Δx², the physical modulus falls as (30/N_H)² when `lattice.n_h` grows, so
+    /// the study's k_b = 0 is the limit of a resolution ladder. `bending_ratio = 0` restores the literal study (and
+    /// its failures). Bending does not cure the 0.5Δx biconcave instability
     /// ([`CellShape::default_marker_spacing`]). The exact law is used because the study's law is not an energy
     /// gradient.
     pub fn default_bending(self) -> (f64, BendingLaw) {
         match self {
-            CellShape::Circular | CellShape::Bullet => (0.0, BendingLaw::Seed),
+            CellShape::Circular | CellShape::Bullet => (0.005, BendingLaw::Exact),
             CellShape::Biconcave | CellShape::Parachute => (0.01, BendingLaw::Exact),
         }
     }
@@ -256,14 +265,15 @@ pub struct CellConfig {
     pub phys_center: [f64; 2],
     /// Capillary number `Ca = ρ ν u_max / k_s` \[–\]; seed 10⁻³, accepted (0, 1].
     pub ca: f64,
-    /// Bending constant `k_b` over `k_s Δx` \[–\] of the law `bending_law` (physics.md §6.1); seed 0 (no
-    /// bending). Default by shape ([`CellShape::default_bending`]): 0 for circular/bullet cells, 0.01 (exact law)
-    /// for biconcave/parachute cells \[assumption\]. Note: this ratio is per lattice spacing, so it does not stay
-    /// fixed when `n_h` changes.
+    /// Bending stiffness of the law `bending_law` (physics.md §6.1) \[–\]: exact law, the continuum modulus
+    /// `B/(k_s Δx²)` (vertex constant `B/ℓ₀`, so it converges under marker refinement); study's law, the vertex
+    /// force constant `k_b/(k_s Δx)` ([`crate::scene::bending_constant`]); seed 0 (no bending). Default
+    /// ([`CellShape::default_bending`]): exact, 0.005 (circular, bullet) or 0.01 (biconcave, parachute), a
+    /// regularisation \[assumption\]. Note: this ratio is per lattice spacing, so the physical modulus falls as
+    /// Δx² when `n_h` grows.
     pub bending_ratio: f64,
-    /// Bending law of the cell when `bending_ratio > 0` (physics.md §6.1, §10.5); default by shape: `seed` (the
-    /// study's force law, `k_b = bending_ratio·k_s·Δx` a force) for circular/bullet cells, `exact` for
-    /// biconcave/parachute cells. `exact` is −∇ of `E = ½ k_b Σ (θ − θ₀)²` about the
+    /// Bending law of the cell when `bending_ratio > 0` (physics.md §6.1, §10.5); default `exact` (`seed` is the
+    /// study's force law, `k_b = bending_ratio·k_s·Δx` a force). `exact` is −∇ of `E = ½ k_b Σ (θ − θ₀)²` about the
     /// stress-free reference turning angles θ₀ (the circle or the biconcave section), `k_b` an energy
     /// (`membrane::ExactBending`). Both laws bend about the reference curvature, not about a straight line.
     pub bending_law: BendingLaw,
@@ -413,7 +423,9 @@ pub struct ParticleConfig {
     pub density_ratio: f64,
     /// Capillary number of a soft particle \[–\]; seed 10⁻³ (ignored unless `mechanics = "soft"`).
     pub ca: f64,
-    /// Bending stiffness of a soft particle over `k_s Δx` \[–\]; default 0.5 \[assumption, physics.md §10.5: the
+    /// Bending stiffness of a soft particle, read as the cell's `bending_ratio` (exact law: the modulus
+    /// `B/(k_s Δx²)`, vertex constant `B/ℓ₀`; study's law: `k_b/(k_s Δx)`); default 0.5 (at the default 1Δx
+    /// markers the vertex constant 0.5 k_s Δx) \[assumption, physics.md §10.5: the
     /// study does not give it. Measured at N_H = 30 with the exact law: a rectangle with only stretching and area
     /// penalty has zero-energy shape modes and shears with the flow (its downstream corner moves with the fluid,
     /// folding by t·u_max/H ≈ 0.4), 0.1 folds by 0.45; 1 holds the shape but the detached, tilting particle of the

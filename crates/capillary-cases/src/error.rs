@@ -64,6 +64,16 @@ pub enum CasesError {
         /// The crate's error message.
         message: String,
     },
+    /// A run stopped at a step: the error of that step, with the simulated time it happened at.
+    #[error("stopped at step {step} (t·u_max/H = {t_star:.3}): {cause}")]
+    Stopped {
+        /// Steps completed before the failing one.
+        step: u64,
+        /// Simulated time t·u_max/H reached.
+        t_star: f64,
+        /// The error of the failing step.
+        cause: Box<CasesError>,
+    },
     /// The requested scene name is not registered.
     #[error("unknown scene `{0}` (see `capillary scenes`)")]
     UnknownScene(String),

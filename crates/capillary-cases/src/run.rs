@@ -301,7 +301,20 @@ pub fn run_case(
         .map_or(total, |m| (scene.steps() + m).min(total));
     let report_every = (total / 500).clamp(1, 2000);
     while scene.steps() < stop {
-        scene.step()?;
+        if let Err(e) = scene.step() {
+            // Leave what was computed readable (time series, shapes up to the failure), then report when.
+            let (step, t_star) = (scene.steps(), scene.t_star());
+            snapshots.push((t_star, to_pairs(&scene.outlines())));
+            let _ = out.write_time_series(&series);
+            if cfg.output.png {
+                let _ = write_shapes(&out, cfg, &snapshots, "shapes up to the failure");
+            }
+            return Err(CasesError::Stopped {
+                step,
+                t_star,
+                cause: Box::new(e),
+            });
+        }
         let n = scene.steps();
         if n.is_multiple_of(sample_every) || n == total {
             series.push(scene.sample());
@@ -362,27 +375,38 @@ pub fn run_case(
     }
     if cfg.output.png {
         out.write_time_series_png(&series, &format!("{} — time series", cfg.name))?;
-        let snaps: Vec<ShapeSnapshot> = snapshots
-            .iter()
-            .map(|(t, o)| ShapeSnapshot {
-                t_star: *t,
-                outlines: o
-                    .iter()
-                    .map(|v| v.iter().map(|p| Pt2::new(p[0], p[1])).collect())
-                    .collect(),
-            })
-            .collect();
-        if snaps.iter().any(|s| !s.outlines.is_empty()) {
-            out.write_shapes_png(
-                &snaps,
-                cfg.channel.length_ratio,
-                &format!("{} — shapes", cfg.name),
-            )?;
-        }
+        write_shapes(&out, cfg, &snapshots, "shapes")?;
     }
     out.write_summary(&summary)?;
     let _ = std::fs::remove_file(&ckpt_path);
     Ok(summary)
+}
+
+/// Draws `shapes.png` from the outline snapshots (nothing for a scene without bodies).
+fn write_shapes(
+    out: &RunOutput,
+    cfg: &SceneConfig,
+    snapshots: &[(f64, Vec<Vec<[f64; 2]>>)],
+    title: &str,
+) -> Result<(), CasesError> {
+    let snaps: Vec<ShapeSnapshot> = snapshots
+        .iter()
+        .map(|(t, o)| ShapeSnapshot {
+            t_star: *t,
+            outlines: o
+                .iter()
+                .map(|v| v.iter().map(|p| Pt2::new(p[0], p[1])).collect())
+                .collect(),
+        })
+        .collect();
+    if snaps.iter().any(|s| !s.outlines.is_empty()) {
+        out.write_shapes_png(
+            &snaps,
+            cfg.channel.length_ratio,
+            &format!("{} — {title}", cfg.name),
+        )?;
+    }
+    Ok(())
 }
 
 fn write_checkpoint(

@@ -219,7 +219,7 @@ impl Scene {
                     .map_err(|e| phys("cell membrane", e))?;
                 }
                 if c.bending_ratio > 0.0 {
-                    let k_b = c.bending_ratio * k_s;
+                    let k_b = bending_constant(c.bending_law, c.bending_ratio, k_s, m.mesh());
                     match c.bending_law {
                         crate::config::BendingLaw::Seed => {
                             m.add_model(Bending::new(k_b).map_err(|e| phys("cell bending", e))?)
@@ -297,7 +297,8 @@ impl Scene {
                             .map_err(|e| phys("particle membrane", e))?;
                         }
                         if p.bending_ratio > 0.0 {
-                            let k_b = p.bending_ratio * k_s;
+                            let k_b =
+                                bending_constant(p.bending_law, p.bending_ratio, k_s, m.mesh());
                             match p.bending_law {
                                 crate::config::BendingLaw::Seed => m.add_model(
                                     Bending::new(k_b).map_err(|e| phys("particle bending", e))?,
@@ -532,13 +533,15 @@ impl Scene {
             match &mut self.particle {
                 Some(Particle::Soft(m)) => {
                     let (x, f) = m.membrane.contact_view();
-                    contact.particle_wall(x, f)?;
+                    contact.particle_wall(x, f).map_err(in_body("particle"))?;
                 }
                 Some(Particle::Rigid(b, _)) if b.kind() != BodyKind::Fixed => {
                     let mut buf = std::mem::take(&mut contact.rigid_forces);
                     buf.clear();
                     buf.resize(b.vertex_positions().len(), Vec2::zeros());
-                    contact.particle_wall(b.vertex_positions(), &mut buf)?;
+                    contact
+                        .particle_wall(b.vertex_positions(), &mut buf)
+                        .map_err(in_body("particle"))?;
                     b.accumulate_vertex_forces(&buf)
                         .map_err(|e| phys("contact", e))?;
                     contact.rigid_forces = buf;
@@ -547,7 +550,7 @@ impl Scene {
             }
             if let Some(c) = &mut self.cell {
                 let (x, f) = c.membrane.contact_view();
-                contact.walls(x, f)?;
+                contact.walls(x, f).map_err(in_body("cell"))?;
                 match &mut self.particle {
                     Some(Particle::Soft(m)) => {
                         let (y, g) = m.membrane.contact_view();
@@ -607,20 +610,26 @@ impl Scene {
             if let Some(c) = &mut self.cell {
                 match c.coupling {
                     MembraneCoupling::ExplicitForce => {
-                        c.advect(&self.kernel, &grid, self.config.ibm.structure_substeps)?;
+                        c.advect(&self.kernel, &grid, self.config.ibm.structure_substeps)
+                            .map_err(in_body("cell"))?;
                     }
                     MembraneCoupling::SeedDirectForcing => {
-                        report.cell_substeps = c.advance(&self.kernel, &grid)?.substeps;
+                        report.cell_substeps = c
+                            .advance(&self.kernel, &grid)
+                            .map_err(in_body("cell"))?
+                            .substeps;
                     }
                 }
             }
             match &mut self.particle {
                 Some(Particle::Soft(m)) => match m.coupling {
                     MembraneCoupling::ExplicitForce => {
-                        m.advect(&self.kernel, &grid, self.config.ibm.structure_substeps)?;
+                        m.advect(&self.kernel, &grid, self.config.ibm.structure_substeps)
+                            .map_err(in_body("particle"))?;
                     }
                     MembraneCoupling::SeedDirectForcing => {
-                        m.advance(&self.kernel, &grid)?;
+                        m.advance(&self.kernel, &grid)
+                            .map_err(in_body("particle"))?;
                     }
                 },
                 Some(Particle::Rigid(b, _)) => {
@@ -895,4 +904,31 @@ pub struct SceneState {
     pub rigid_reactions: Vec<Vec2>,
     /// Bond population state.
     pub bonds: Option<adhesion_kinetics::PopulationState>,
+}
+
+/// The vertex bending constant of a membrane \[lu\] from its configured ratio (physics.md §6.1):
+///
+/// - study's law (a force): `k_b = ratio · k_s · Δx`;
+/// - exact law (an energy, `E = ½ k_b Σ (θ − θ₀)²`): the ratio fixes the continuum bending modulus
+///   `B = ratio · k_s · Δx²`, and `k_b = B / ℓ̄₀` with ℓ̄₀ the mean rest edge length, because a chain of turning
+///   angles Δθ = c ℓ₀ stores `½ (k_b ℓ₀) ∫ c² ds`. So refining the markers leaves the membrane's bending unchanged.
+pub fn bending_constant(law: crate::config::BendingLaw, ratio: f64, k_s: f64, mesh: &Mesh) -> f64 {
+    match law {
+        crate::config::BendingLaw::Seed => ratio * k_s,
+        crate::config::BendingLaw::Exact => {
+            let l0 = mesh.rest_perimeter() / mesh.rest_lengths().len().max(1) as f64;
+            ratio * k_s / l0
+        }
+    }
+}
+
+/// Names the body in a physics error ("cell: …", "particle: …"), so a failure says which membrane broke.
+fn in_body(body: &'static str) -> impl Fn(CasesError) -> CasesError {
+    move |e| match e {
+        CasesError::Physics { stage, message } => CasesError::Physics {
+            stage,
+            message: format!("{body}: {message}"),
+        },
+        other => other,
+    }
 }

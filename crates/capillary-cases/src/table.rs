@@ -515,12 +515,12 @@ impl ParameterTable {
                     bending_source,
                 ),
                 crate::config::BendingLaw::Exact => row(
-                    "cell bending constant (exact law, an energy)",
-                    "k_b",
+                    "cell bending modulus (exact law; vertex constant B/ℓ₀)",
+                    "B",
                     Some(conv.force_to_physical(c.bending_ratio * ks) * conv.dx()),
                     "J",
                     Some(c.bending_ratio * ks),
-                    Some(("k_b/(k_s Δx)", c.bending_ratio)),
+                    Some(("B/(k_s Δx²)", c.bending_ratio)),
                     bending_source,
                 ),
             });
@@ -618,15 +618,26 @@ impl ParameterTable {
                     Some(("Ca_P", p.ca)),
                     "seed",
                 ));
-                rows.push(row(
-                    "particle bending constant (study's law, a force)",
-                    "k_b,P",
-                    Some(conv.force_to_physical(p.bending_ratio * ks)),
-                    "N",
-                    Some(p.bending_ratio * ks),
-                    Some(("k_b/(k_s Δx)", p.bending_ratio)),
-                    "assumption",
-                ));
+                rows.push(match p.bending_law {
+                    crate::config::BendingLaw::Seed => row(
+                        "particle bending constant (study's law, a force)",
+                        "k_b,P",
+                        Some(conv.force_to_physical(p.bending_ratio * ks)),
+                        "N",
+                        Some(p.bending_ratio * ks),
+                        Some(("k_b/(k_s Δx)", p.bending_ratio)),
+                        "assumption",
+                    ),
+                    crate::config::BendingLaw::Exact => row(
+                        "particle bending modulus (exact law; vertex constant B/ℓ₀)",
+                        "B_P",
+                        Some(conv.force_to_physical(p.bending_ratio * ks) * conv.dx()),
+                        "J",
+                        Some(p.bending_ratio * ks),
+                        Some(("B/(k_s Δx²)", p.bending_ratio)),
+                        "assumption",
+                    ),
+                });
                 rows.push(row(
                     "particle area penalty",
                     "k_a,P",

@@ -44,7 +44,7 @@ fn biconcave_shape_defaults_are_one_lattice_spacing_and_exact_bending() {
         (0.01, BendingLaw::Exact),
         "biconcave default bending"
     );
-    // explicit keys win over the shape defaults; circular cells keep the study's values
+    // explicit keys win over the shape defaults; circular cells keep 0.5Δx markers and the same bending
     let mut text = BICONCAVE_ALONE.to_string();
     text.push_str("marker_spacing = 0.75\nbending_ratio = 0.0\n");
     let c = SceneConfig::from_toml_str(&text, "<test>")
@@ -61,7 +61,9 @@ fn biconcave_shape_defaults_are_one_lattice_spacing_and_exact_bending() {
     .unwrap();
     assert_eq!(
         (c.marker_spacing, c.bending_ratio, c.bending_law),
-        (0.5, 0.0, BendingLaw::Seed)
+        (0.5, 0.005, BendingLaw::Exact),
+        "circular cell defaults: 0.5Δx markers, exact bending B = 0.005 k_s Δx², i.e. the measured vertex \
+         constant 0.01 k_s Δx (CellShape::default_bending)"
     );
     assert_eq!(
         CellShape::Parachute.default_bending(),
@@ -131,4 +133,60 @@ fn study_sweep_cells_take_their_shape_defaults() {
     );
     assert_eq!(CellShape::Biconcave.default_marker_spacing(), 1.0);
     assert_eq!(CellShape::Circular.default_marker_spacing(), 0.5);
+}
+
+#[test]
+fn a_run_that_fails_says_when_and_which_body_and_leaves_its_time_series() {
+    // the 0.5Δx biconcave cell of the test above, through `run_case`: the error names the step, the simulated
+    // time and the body, and the run directory keeps what was computed up to the failure
+    use capillary_cases::error::CasesError;
+    use capillary_cases::run::{RunOptions, run_case};
+    let mut text = BICONCAVE_ALONE.to_string();
+    text.push_str("marker_spacing = 0.5\nbending_ratio = 0.0\n[output]\nvtk = false\n");
+    let cfg = SceneConfig::from_toml_str(&text, "<test>").unwrap();
+    let dir = std::env::temp_dir().join(format!("capillary-fail-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let opts = RunOptions {
+        out_dir: dir.join("run"),
+        resume: false,
+        threads: None,
+        cache_dir: None,
+        max_steps: None,
+        profile: false,
+    };
+    let e = run_case(&cfg, &opts, &mut |_| {}).unwrap_err();
+    let msg = e.to_string();
+    match &e {
+        CasesError::Stopped {
+            step,
+            t_star,
+            cause,
+        } => {
+            assert!(
+                *step > 0 && *step < 6_000 && *t_star > 0.0 && *t_star < 0.2,
+                "stopped at step {step}, t* = {t_star}: the 0.5Δx biconcave cell folds at step ~3 833 (t* ≈ 0.07)"
+            );
+            let c = cause.to_string();
+            assert!(
+                c.contains("cell: ") && c.contains("self-intersect"),
+                "the cause names the body and the failure: {c}"
+            );
+        }
+        other => panic!("expected CasesError::Stopped, got {other:?}"),
+    }
+    assert!(msg.contains("t·u_max/H = "), "{msg}");
+    let csv = std::fs::read_to_string(dir.join("run").join("timeseries.csv")).unwrap();
+    assert!(
+        csv.lines().count() >= 3,
+        "the time series up to the failure is written (header + samples): {csv}"
+    );
+    assert!(
+        dir.join("run").join("shapes.png").is_file(),
+        "the shapes up to the failure are drawn"
+    );
+    assert!(
+        !dir.join("run").join("summary.json").exists(),
+        "a failed run writes no summary (a sweep reruns it)"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
