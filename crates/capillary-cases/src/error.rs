@@ -65,7 +65,7 @@ pub enum CasesError {
         message: String,
     },
     /// A run stopped at a step: the error of that step, with the simulated time it happened at.
-    #[error("stopped at step {step} (t·u_max/H = {t_star:.3}): {cause}")]
+    #[error("stopped at step {step} (t·u_max/H = {t_star:.3}): {cause}{hint}")]
     Stopped {
         /// Steps completed before the failing one.
         step: u64,
@@ -73,6 +73,9 @@ pub enum CasesError {
         t_star: f64,
         /// The error of the failing step.
         cause: Box<CasesError>,
+        /// The run's explicit-coupling numbers nearest their limits and the fields that move them
+        /// ([`crate::table::failure_hint`]; empty when none applies), starting with `"; "`.
+        hint: String,
     },
     /// The requested scene name is not registered.
     #[error("unknown scene `{0}` (see `capillary scenes`)")]

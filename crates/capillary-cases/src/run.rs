@@ -309,10 +309,12 @@ pub fn run_case(
             if cfg.output.png {
                 let _ = write_shapes(&out, cfg, &snapshots, "shapes up to the failure");
             }
+            let hint = crate::table::failure_hint(cfg, &conv, &e);
             return Err(CasesError::Stopped {
                 step,
                 t_star,
                 cause: Box::new(e),
+                hint,
             });
         }
         let n = scene.steps();

@@ -154,6 +154,58 @@ pub const EXPLICIT_KS_LIMIT: f64 = 0.1;
 /// (measured stable at 0.9, unstable at 1.8).
 pub const EXPLICIT_KA_LIMIT: f64 = 1.0;
 
+/// What to look at when a run stops: for a failure of the explicit membrane coupling (a self-intersecting or
+/// inverted chain, non-finite IB fields, a body leaving the domain or crossing a wall, the fluid's density or
+/// Mach check), the membranes' explicit stiffness K_s against [`EXPLICIT_KS_LIMIT`] with the fields that move it,
+/// and a soft particle's thickness in lattice spacings (a soft particle a few Δx thick is not resolved by the
+/// 3Δx kernel: the matrix's soft cases fail at N_H = 30, docs/reproduction.md). Empty for other errors.
+pub fn failure_hint(cfg: &SceneConfig, conv: &UnitConverter, e: &CasesError) -> String {
+    let coupling = match e {
+        CasesError::Physics { stage, .. } => matches!(
+            *stage,
+            "membrane advection"
+                | "membrane markers"
+                | "membrane forces"
+                | "membrane step"
+                | "ibm"
+                | "contact"
+                | "fluid"
+        ),
+        CasesError::NonFinite { .. } => true,
+        _ => false,
+    };
+    if !coupling || (cfg.cell.is_none() && cfg.particle.is_none()) {
+        return String::new();
+    }
+    let mut parts: Vec<String> = Vec::new();
+    if let Ok(numbers) = stability_numbers(cfg, conv) {
+        for n in numbers
+            .iter()
+            .filter(|n| n.name.starts_with("explicit membrane stiffness"))
+        {
+            parts.push(format!(
+                "K_s = {:.3} lu of `{}` (limit {}, about half where two membranes meet; {})",
+                n.value, n.field, n.limit, n.remedy
+            ));
+        }
+    }
+    if let Some(p) = cfg
+        .particle
+        .as_ref()
+        .filter(|p| p.mechanics == ParticleMechanics::Soft)
+    {
+        let h = p.aspect_ratio * p.phys_base / conv.dx();
+        parts.push(format!(
+            "the soft particle is {h:.1}Δx thick (raise `lattice.n_h` to resolve it)"
+        ));
+    }
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!("; explicit coupling: {}", parts.join("; "))
+    }
+}
+
 /// Stability numbers of a configuration (lattice Mach, τ margin, membrane spring–mass numbers, kinetic step
 /// probabilities, bond spring–mass number).
 ///

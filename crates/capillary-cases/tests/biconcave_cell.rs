@@ -161,7 +161,12 @@ fn a_run_that_fails_says_when_and_which_body_and_leaves_its_time_series() {
             step,
             t_star,
             cause,
+            hint,
         } => {
+            assert!(
+                hint.contains("K_s = ") && hint.contains("`cell.ca`"),
+                "the hint names the explicit stiffness and its field: {hint}"
+            );
             assert!(
                 *step > 0 && *step < 6_000 && *t_star > 0.0 && *t_star < 0.2,
                 "stopped at step {step}, t* = {t_star}: the 0.5Δx biconcave cell folds at step ~3 833 (t* ≈ 0.07)"
