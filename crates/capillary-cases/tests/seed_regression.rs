@@ -1,10 +1,12 @@
 //! Qualitative regression against the seed's reported outcomes (physics.md §9.5). Long (≈ 100 s each at the
 //! default N_H = 30, simulated Re = 0.1), so ignored; run with `cargo test -p capillary-cases --release -- --ignored`.
 //!
-//! Measured on 2026-12-14 with the defaults (explicit-force membrane coupling, cell marker spacing 0.5 Δx):
-//! - Cell Alone, circular: δp(t·u_max/H = 5) = 0.0555 (max 0.0570), seed 0.034 → NOT met (+63 %); δp is still
-//!   rising at t* ≈ 4, partly from marker-scale wrinkles of the bending-free membrane adding perimeter.
-//! - Fixed rigid particle, h/b = 1: δp_max = 0.0593 at t* = 1.22, seed 0.088 → NOT met (−33 %).
+//! Measured on 2026-12-15 with the defaults (explicit-force membrane coupling, cell marker spacing 0.5 Δx, the
+//! regularising cell bending B = 0.005 k_s Δx² of `CellShape::default_bending`; study sweep, docs/reproduction.md):
+//! - Cell Alone, circular: δp(t·u_max/H = 5) = 0.0449 (= its max), seed 0.034 → NOT met (+32 %; 0.0555 without the
+//!   bending, 2026-12-14). δp falls with N_H (docs/reproduction.md, the resolution ladder).
+//! - Fixed rigid particle, h/b = 1: δp_max = 0.0590 at t* = 1.22 (0.0593 without the bending), seed 0.088 → NOT
+//!   met (−33 %).
 //!
 //! The assertions use the seed's numbers with a 25 % tolerance, so both tests currently fail; they are kept as
 //! the honest statement of the gap.
@@ -35,7 +37,7 @@ fn run(cfg: &capillary_cases::config::SceneConfig) -> capillary_cases::observabl
 }
 
 #[test]
-#[ignore = "≈100 s; seed δp → 0.034 not met (measured 0.0555, see module doc)"]
+#[ignore = "≈60 s; seed δp → 0.034 not met (measured 0.0449, see module doc)"]
 fn cell_alone_perimeter_change_matches_the_seed() {
     let cfg = capillary_cases::scenes::find("cell_alone")
         .unwrap()
@@ -50,7 +52,7 @@ fn cell_alone_perimeter_change_matches_the_seed() {
 }
 
 #[test]
-#[ignore = "≈100 s; seed δp_max = 0.088 not met (measured 0.0593, see module doc)"]
+#[ignore = "≈70 s; seed δp_max = 0.088 not met (measured 0.0590, see module doc)"]
 fn fixed_particle_hb1_perimeter_peak_matches_the_seed() {
     let mut cfg = capillary_cases::scenes::find("cell_over_adhering_particle")
         .unwrap()
