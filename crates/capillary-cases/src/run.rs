@@ -522,7 +522,8 @@ const OVERVIEWS: [OverviewSpec; 4] = [
     ),
 ];
 
-/// Writes the overview of a sweep under `root`: `overview.csv` (one row per case: status and every summary number)
+/// Writes the overview of a sweep under `root`: `overview.csv` (one row per case: status, every summary number, and
+/// for a failed case the simulated time `t_stopped` it stopped at and the error)
 /// and one bar chart per observable (`overview_<observable>.png`: δp max, r_min/H, final N_L, detachment time).
 /// Failed cases are listed with their error in the CSV and without a bar in the figures.
 ///
@@ -535,14 +536,14 @@ pub fn write_sweep_overview(
     use std::fmt::Write as _;
     let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6e}"));
     let mut csv = String::from(
-        "case,status,delta_p_max,t_delta_p_max,delta_p_final,r0_over_h,r_min_over_h,t_detach,n_l_final,n_l_max,wall_seconds,error\n",
+        "case,status,delta_p_max,t_delta_p_max,delta_p_final,r0_over_h,r_min_over_h,t_detach,n_l_final,n_l_max,wall_seconds,t_stopped,error\n",
     );
     for (name, o) in results {
         match o {
             CaseOutcome::Done(s) | CaseOutcome::Skipped(s) => {
                 let _ = writeln!(
                     csv,
-                    "{name},{},{},{},{},{},{},{},{},{},{:.1},",
+                    "{name},{},{},{},{},{},{},{},{},{},{:.1},,",
                     if matches!(o, CaseOutcome::Done(_)) {
                         "done"
                     } else {
@@ -561,7 +562,11 @@ pub fn write_sweep_overview(
             }
             CaseOutcome::Failed(e) => {
                 let msg = e.to_string().replace([',', '\n'], ";");
-                let _ = writeln!(csv, "{name},failed,,,,,,,,,,{msg}");
+                let t = match e {
+                    CasesError::Stopped { t_star, .. } => format!("{t_star:.4}"),
+                    _ => String::new(),
+                };
+                let _ = writeln!(csv, "{name},failed,,,,,,,,,,{t},{msg}");
             }
         }
     }

@@ -113,3 +113,31 @@ fn bullet_cell_is_prerelaxed_once_and_cached() {
     let _ = std::fs::remove_dir_all(&cache);
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn the_overview_lists_when_a_failed_case_stopped() {
+    use capillary_cases::error::CasesError;
+    let root = std::env::temp_dir().join(format!("capillary-overview-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let stopped = CasesError::Stopped {
+        step: 3833,
+        t_star: 0.0710,
+        cause: Box::new(CasesError::Physics {
+            stage: "membrane advection",
+            message: "cell: the chain self-intersects: edges 23 and 25 cross".into(),
+        }),
+        hint: String::new(),
+    };
+    let res = vec![("failing_case".to_string(), CaseOutcome::Failed(stopped))];
+    capillary_cases::run::write_sweep_overview(&root, &res).unwrap();
+    let csv = std::fs::read_to_string(root.join("overview.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(row.len(), header.len(), "one field per column:\n{csv}");
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    assert_eq!(row[col("status")], "failed");
+    assert_eq!(row[col("t_stopped")], "0.0710", "{csv}");
+    assert!(row[col("error")].contains("self-intersects"), "{csv}");
+    let _ = std::fs::remove_dir_all(&root);
+}
