@@ -219,7 +219,7 @@ impl Scene {
                     .map_err(|e| phys("cell membrane", e))?;
                 }
                 if c.bending_ratio > 0.0 {
-                    let k_b = bending_constant(c.bending_law, c.bending_ratio, k_s, m.mesh());
+                    let k_b = bending_constant(c.bending_law, c.bending_ratio, k_s, m.mesh())?;
                     match c.bending_law {
                         crate::config::BendingLaw::Seed => {
                             m.add_model(Bending::new(k_b).map_err(|e| phys("cell bending", e))?)
@@ -298,7 +298,7 @@ impl Scene {
                         }
                         if p.bending_ratio > 0.0 {
                             let k_b =
-                                bending_constant(p.bending_law, p.bending_ratio, k_s, m.mesh());
+                                bending_constant(p.bending_law, p.bending_ratio, k_s, m.mesh())?;
                             match p.bending_law {
                                 crate::config::BendingLaw::Seed => m.add_model(
                                     Bending::new(k_b).map_err(|e| phys("particle bending", e))?,
@@ -910,15 +910,22 @@ pub struct SceneState {
 ///
 /// - study's law (a force): `k_b = ratio · k_s · Δx`;
 /// - exact law (an energy, `E = ½ k_b Σ (θ − θ₀)²`): the ratio fixes the continuum bending modulus
-///   `B = ratio · k_s · Δx²`, and `k_b = B / ℓ̄₀` with ℓ̄₀ the mean rest edge length, because a chain of turning
-///   angles Δθ = c ℓ₀ stores `½ (k_b ℓ₀) ∫ c² ds`. So refining the markers leaves the membrane's bending unchanged.
-pub fn bending_constant(law: crate::config::BendingLaw, ratio: f64, k_s: f64, mesh: &Mesh) -> f64 {
+///   `B = ratio · k_s · Δx²`, and `k_b = B / ℓ̄₀` ([`membrane::ExactBending::from_modulus`]), so refining the markers
+///   leaves the membrane's bending unchanged.
+///
+/// # Errors
+/// [`CasesError::Physics`] for a non-positive modulus.
+pub fn bending_constant(
+    law: crate::config::BendingLaw,
+    ratio: f64,
+    k_s: f64,
+    mesh: &Mesh,
+) -> Result<f64, CasesError> {
     match law {
-        crate::config::BendingLaw::Seed => ratio * k_s,
-        crate::config::BendingLaw::Exact => {
-            let l0 = mesh.rest_perimeter() / mesh.rest_lengths().len().max(1) as f64;
-            ratio * k_s / l0
-        }
+        crate::config::BendingLaw::Seed => Ok(ratio * k_s),
+        crate::config::BendingLaw::Exact => membrane::ExactBending::from_modulus(ratio * k_s, mesh)
+            .map(|b| b.k_b())
+            .map_err(|e| phys("bending modulus", e)),
     }
 }
 

@@ -404,6 +404,41 @@ fn row(
     }
 }
 
+/// The bending row of a membrane (`body` = "cell" or "particle"): the study's law as a vertex force constant
+/// `k_b = ratio·k_s Δx` \[N\], the exact law as the continuum modulus `B = ratio·k_s Δx²` \[J\]
+/// ([`crate::scene::bending_constant`]). `symbols` are the two laws' symbols.
+#[allow(clippy::too_many_arguments)]
+fn bending_row(
+    body: &str,
+    symbols: [&'static str; 2],
+    law: crate::config::BendingLaw,
+    ratio: f64,
+    ks: f64,
+    conv: &UnitConverter,
+    source: &'static str,
+) -> ParamRow {
+    match law {
+        crate::config::BendingLaw::Seed => row(
+            format!("{body} bending constant (study's law, a force)"),
+            symbols[0],
+            Some(conv.force_to_physical(ratio * ks)),
+            "N",
+            Some(ratio * ks),
+            Some(("k_b/(k_s Δx)", ratio)),
+            source,
+        ),
+        crate::config::BendingLaw::Exact => row(
+            format!("{body} bending modulus (exact law; vertex constant B/ℓ₀)"),
+            symbols[1],
+            Some(conv.force_to_physical(ratio * ks) * conv.dx()),
+            "J",
+            Some(ratio * ks),
+            Some(("B/(k_s Δx²)", ratio)),
+            source,
+        ),
+    }
+}
+
 impl ParameterTable {
     /// Builds the table for a validated configuration.
     ///
@@ -556,26 +591,15 @@ impl ParameterTable {
             } else {
                 "assumption"
             };
-            rows.push(match c.bending_law {
-                crate::config::BendingLaw::Seed => row(
-                    "cell bending constant (study's law, a force)",
-                    "k_b",
-                    Some(conv.force_to_physical(c.bending_ratio * ks)),
-                    "N",
-                    Some(c.bending_ratio * ks),
-                    Some(("k_b/(k_s Δx)", c.bending_ratio)),
-                    bending_source,
-                ),
-                crate::config::BendingLaw::Exact => row(
-                    "cell bending modulus (exact law; vertex constant B/ℓ₀)",
-                    "B",
-                    Some(conv.force_to_physical(c.bending_ratio * ks) * conv.dx()),
-                    "J",
-                    Some(c.bending_ratio * ks),
-                    Some(("B/(k_s Δx²)", c.bending_ratio)),
-                    bending_source,
-                ),
-            });
+            rows.push(bending_row(
+                "cell",
+                ["k_b", "B"],
+                c.bending_law,
+                c.bending_ratio,
+                ks,
+                conv,
+                bending_source,
+            ));
             rows.push(row(
                 "cell area penalty",
                 "k_a",
@@ -670,26 +694,15 @@ impl ParameterTable {
                     Some(("Ca_P", p.ca)),
                     "seed",
                 ));
-                rows.push(match p.bending_law {
-                    crate::config::BendingLaw::Seed => row(
-                        "particle bending constant (study's law, a force)",
-                        "k_b,P",
-                        Some(conv.force_to_physical(p.bending_ratio * ks)),
-                        "N",
-                        Some(p.bending_ratio * ks),
-                        Some(("k_b/(k_s Δx)", p.bending_ratio)),
-                        "assumption",
-                    ),
-                    crate::config::BendingLaw::Exact => row(
-                        "particle bending modulus (exact law; vertex constant B/ℓ₀)",
-                        "B_P",
-                        Some(conv.force_to_physical(p.bending_ratio * ks) * conv.dx()),
-                        "J",
-                        Some(p.bending_ratio * ks),
-                        Some(("B/(k_s Δx²)", p.bending_ratio)),
-                        "assumption",
-                    ),
-                });
+                rows.push(bending_row(
+                    "particle",
+                    ["k_b,P", "B_P"],
+                    p.bending_law,
+                    p.bending_ratio,
+                    ks,
+                    conv,
+                    "assumption",
+                ));
                 rows.push(row(
                     "particle area penalty",
                     "k_a,P",

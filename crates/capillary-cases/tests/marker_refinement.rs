@@ -40,35 +40,5 @@ fn cell_deformation_is_insensitive_to_marker_spacing() {
     );
 }
 
-#[test]
-fn exact_bending_modulus_is_independent_of_the_marker_spacing() {
-    // A circle of radius R (the stress-free reference) mapped onto the ellipse a = R(1 + ε), b = R(1 − ε), each
-    // reference point at angle φ going to (a cos φ, b sin φ). The turning-angle law measures the tangent's turn per
-    // reference arclength, dθ/ds₀ = c λ with c = (1 + 3ε cos 2φ)/R the ellipse's curvature and λ = 1 − ε cos 2φ
-    // the local stretch (first order in ε), so dθ/ds₀ − 1/R = 2ε cos 2φ / R and the continuum energy is
-    // ½ B ∫ (dθ/ds₀ − c₀)² ds₀ = 2π B ε² / R. The scene's vertex constant k_b = B/ℓ₀ (`scene::bending_constant`)
-    // must give that energy at every marker spacing (a constant k_b would halve it with each halving of ℓ₀).
-    use capillary_cases::config::BendingLaw;
-    use capillary_cases::scene::bending_constant;
-    use membrane::{ExactBending, ForceModel, Mesh, Pt2};
-    let (r, eps, ratio, k_s) = (14.0, 0.01, 0.005, 0.046);
-    let b_mod = ratio * k_s; // B = ratio · k_s · Δx², Δx = 1
-    let analytic = 2.0 * std::f64::consts::PI * b_mod * eps * eps / r;
-    for spacing in [1.0, 0.5, 0.25] {
-        let rest = membrane::shapes::circle(Pt2::origin(), r, spacing).unwrap();
-        let x: Vec<Pt2> = rest
-            .iter()
-            .map(|p| Pt2::new(p.x * (1.0 + eps), p.y * (1.0 - eps)))
-            .collect();
-        let mesh = Mesh::from_reference(rest).unwrap();
-        let k_b = bending_constant(BendingLaw::Exact, ratio, k_s, &mesh);
-        let e = ExactBending::new(k_b).unwrap().energy(&mesh, &x);
-        let rel = (e / analytic - 1.0).abs();
-        eprintln!("exact bending, spacing {spacing} Δx: E/E_continuum - 1 = {rel:.2e}");
-        assert!(
-            rel < 0.01,
-            "bending energy at marker spacing {spacing} Δx: {e:e} vs the continuum 2πBε²/R = {analytic:e} \
-             (relative error {rel:.3} >= 1 %; measured 1.4e-3, 2.7e-4, 7e-6): the exact law's modulus must not depend on the markers"
-        );
-    }
-}
+// The exact bending modulus itself (k_b = B/ℓ₀, `scene::bending_constant` → `membrane::ExactBending::from_modulus`)
+// is checked against the continuum energy in crates/membrane/tests/bending_modulus.rs.

@@ -204,6 +204,19 @@ impl ExactBending {
         })
     }
 
+    /// Exact bending with the continuum bending modulus `B` \[energy × length\] of a thin rod, E = ½ B ∫ (dθ/ds₀ −
+    /// c₀)² ds₀: `k_b = B / ℓ̄₀`, ℓ̄₀ the mesh's mean rest edge length. A chain of turning angles Δθ = (dθ/ds₀) ℓ₀
+    /// stores ½ k_b ℓ₀ ∫ (dθ/ds₀ − c₀)² ds₀, so this constant makes the membrane's bending independent of the marker
+    /// spacing (`tests/bending_modulus.rs`: against the continuum energy of an elliptic deformation).
+    ///
+    /// # Errors
+    /// [`crate::MembraneError::NonPositiveParameter`] unless `B` is finite and > 0.
+    pub fn from_modulus(modulus: f64, mesh: &Mesh) -> Result<Self> {
+        let b = positive("B", modulus)?;
+        let l0 = mesh.rest_perimeter() / mesh.len().max(1) as f64;
+        Self::new(b / l0)
+    }
+
     /// Bending constant k_b \[energy\].
     pub fn k_b(&self) -> f64 {
         self.k_b
