@@ -330,11 +330,20 @@ fn reynolds_edge_inside_is_accepted_outside_is_refused() {
 
 #[test]
 fn weak_bonds_on_a_coarse_grid_are_stopped_at_the_wall_not_garbage() {
-    // The seed's σ̃ = 1 at N_H = 12: the rigid particle sinks into the wall; the wall contact stops it with a
-    // typed error naming the vertex and its signed distance (measured at step 193).
-    let o = scene_outcome(&particle(0.1, 1.0), SCENE_STEPS, 100);
-    assert_stopped(&o, "σ̃ = 1, Re = 0.1, N_H = 12");
+    // The seed's σ̃ = 1 at N_H = 12 with the exponential MLS weight (the default until the fifth session, with
+    // which map 3 was measured): the rigid particle sinks into the wall; the wall contact stops it with a typed
+    // error naming the vertex and its signed distance (measured at step 193).
+    let mut cfg = particle(0.1, 1.0);
+    cfg.ibm.kernel = capillary::capillary_cases::config::KernelKind::MlsExponential;
+    let o = scene_outcome(&cfg, SCENE_STEPS, 100);
+    assert_stopped(&o, "σ̃ = 1, Re = 0.1, N_H = 12, mls_exponential");
     assert!(o.message().contains("from the wall"), "{}", o.message());
+    // with the default cubic-spline weight the same particle stays out of the wall for the whole run (measured;
+    // docs/stability.md, gap 4)
+    assert_stable(
+        &scene_outcome(&particle(0.1, 1.0), SCENE_STEPS, 100),
+        "σ̃ = 1, Re = 0.1, N_H = 12, default kernel",
+    );
 }
 
 // ---------------------------------------------------------------------------------------------------------------

@@ -43,12 +43,12 @@ pub struct SceneOutcome {
 /// Registered scene the atlas measures.
 pub const BASE_SCENE: &str = "cell_over_adhering_particle";
 
-/// The base scene: [`BASE_SCENE`] with the study's cell bending k_b = 0, no output.
+/// The base scene: [`BASE_SCENE`] with the study's cell bending k_b = 0 and the exponential MLS weight, no output.
 ///
-/// The atlas tables (docs/accuracy-cost.md) were measured with the study's k_b = 0 for the circular cell; the
-/// registered scene has since taken the shape default (exact bending 0.01,
-/// [`capillary_cases::config::CellShape::default_bending`]), so the atlas pins k_b = 0 to stay reproducible (its
-/// h/b = 0.25 particle does not squeeze the cell into the folds the default prevents).
+/// The atlas tables (docs/accuracy-cost.md) were measured with k_b = 0 for the circular cell (now its shape default
+/// again, [`capillary_cases::config::CellShape::default_bending`]) and with the exponential MLS weight, the default
+/// kernel until the cubic spline replaced it ([`capillary_cases::config::KernelKind`]). The atlas pins both to stay
+/// reproducible; its `kernel` knob row `mls_cubic_spline` is the present default's.
 ///
 /// # Errors
 /// Parse errors of the embedded scene (none in a correct build).
@@ -59,6 +59,7 @@ pub fn base_scene() -> Result<SceneConfig, AtlasError> {
         cell.bending_ratio = 0.0;
         cell.bending_law = capillary_cases::config::BendingLaw::Seed;
     }
+    c.ibm.kernel = capillary_cases::config::KernelKind::MlsExponential;
     c.output.png = false;
     c.output.vtk = false;
     Ok(c)

@@ -213,36 +213,30 @@ impl CellShape {
         }
     }
 
-    /// Default `(cell.bending_ratio, cell.bending_law)` of this shape: the exact law with a continuum bending
-    /// modulus `B = bending_ratio · k_s Δx²` of 0.005 k_s Δx² (circular, bullet) or 0.01 k_s Δx² (biconcave,
-    /// parachute), a numerical regularisation of the study's k_b = 0 that vanishes as Δx² under lattice refinement
-    /// \[assumption, measured at N_H = 30\]. With the default marker spacings (0.5Δx, 1Δx) both are a vertex
-    /// constant `k_b = B/ℓ₀ = 0.01 k_s Δx`, the value measured ([`crate::scene::bending_constant`]).
+    /// Default `(cell.bending_ratio, cell.bending_law)` of this shape \[assumption, measured at N_H = 30\]:
+    /// circular and bullet cells have the study's k_b = 0; biconcave and parachute cells the exact law with a
+    /// continuum bending modulus `B = bending_ratio · k_s Δx²` of 0.01 k_s Δx², a numerical regularisation that
+    /// vanishes as Δx² under lattice refinement (vertex constant `k_b = B/ℓ₀ = 0.01 k_s Δx` at their 1Δx markers,
+    /// [`crate::scene::bending_constant`]).
     ///
-    /// Why a cell gets bending although the study has none: a chain of springs with no bending has no resistance
-    /// to marker-scale folds where it is compressed, and nothing in the model sets their length. Measured at
-    /// N_H = 30 (τ = 1, Re_sim 0.1, MLS exponential kernel):
-    /// - the biconcave section (reduced area 0.461: its perimeter exceeds the circle's for its area) is a
-    ///   mechanism with zero-energy shape changes; without bending it crumples where compressed (over a fixed
-    ///   h/b = 1 particle: a cusp next to a fold by t·u_max/H = 5);
-    /// - circular and bullet cells squeezed over an h/b ≥ 0.5 particle (fixed h/b 0.75, 1; rigid h/b 0.5, 0.75;
-    ///   the circle of the same blockage) fold at the marker scale and stop with a self-intersection (circular
-    ///   over rigid h/b 0.5: at t·u_max/H = 2.20); lower simulated Re or 1Δx markers do not cure it, a vertex
-    ///   constant 0.003 k_s Δx delays it, 0.01 k_s Δx cures it (docs/reproduction.md).
+    /// Why the biconcave shapes get bending although the study has none: the biconcave section (reduced area 0.461:
+    /// its perimeter exceeds the circle's for its area) is a mechanism with zero-energy shape changes, and without
+    /// bending nothing sets the length of the folds where it is compressed. Measured with the default cubic-spline
+    /// kernel (the study matrix, docs/reproduction.md): the bending-free parachute stops with a self-intersection of
+    /// the cell over fixed h/b = 0.5, 0.75, 1 particles (t·u_max/H = 4.58, 3.98, 3.03) and over soft h/b ≥ 0.5 ones;
+    /// with B = 0.01 k_s Δx² all of those cells run. Its cost: the biconcave cell over a fixed h/b = 1 particle
+    /// has δp max 0.00190 without and 0.00201 with it (exponential kernel).
     ///
-    /// B = 0.005 k_s Δx² is 6·10⁻¹⁹ J at N_H = 30 (B/(k_s R²) = 2.6·10⁻⁵ at R = 14Δx, against ≈ 3·10⁻³ for a red
-    /// cell's κ ≈ 2·10⁻¹⁹ J and shear modulus ≈ 6·10⁻⁶ N/m \[literature values, not re-checked\]: the study's k_s
-    /// is ~300 times a red cell's). Its cost in accuracy: the circular cell alone (0.5Δx markers, N_H = 30) has
-    /// δp max 0.0571 without bending, 0.0560 at a vertex constant 0.003 k_s Δx, 0.0449 at 0.01 (the default) and
-    /// 0.0204 at 0.05; the biconcave cell over a fixed h/b = 1 particle 0.00190, 0.00201 and 0.00200 at 0, 0.01,
-    /// 0.05. Because the ratio is per Δx², the physical modulus falls as (30/N_H)² when `lattice.n_h` grows, so
-    /// the study's k_b = 0 is the limit of a resolution ladder. `bending_ratio = 0` restores the literal study (and
-    /// its failures). Bending does not cure the 0.5Δx biconcave instability
-    /// ([`CellShape::default_marker_spacing`]). The exact law is used because the study's law is not an energy
-    /// gradient.
+    /// History: with the exponential MLS weight (physics.md §5.2's reading) circular and bullet cells also needed
+    /// B = 0.005 k_s Δx², because the kernel's drift folded them where squeezed over an h/b ≥ 0.5 particle (circular
+    /// over rigid h/b 0.5 at t·u_max/H = 2.20). With the cubic spline ([`KernelKind`]) they run bending-free
+    /// (`tests/squeezed_cell.rs`), so they keep the study's value. The physical modulus of the regularisation falls
+    /// as (30/N_H)² when `lattice.n_h` grows (B = 0.01 k_s Δx² is 1.2·10⁻¹⁸ J at N_H = 30); `bending_ratio = 0`
+    /// restores the literal study. The exact law is used because the study's law is not an energy gradient. Bending
+    /// does not cure the 0.5Δx biconcave instability ([`CellShape::default_marker_spacing`]).
     pub fn default_bending(self) -> (f64, BendingLaw) {
         match self {
-            CellShape::Circular | CellShape::Bullet => (0.005, BendingLaw::Exact),
+            CellShape::Circular | CellShape::Bullet => (0.0, BendingLaw::Exact),
             CellShape::Biconcave | CellShape::Parachute => (0.01, BendingLaw::Exact),
         }
     }
@@ -268,9 +262,9 @@ pub struct CellConfig {
     /// Bending stiffness of the law `bending_law` (physics.md §6.1) \[–\]: exact law, the continuum modulus
     /// `B/(k_s Δx²)` (vertex constant `B/ℓ₀`, so it converges under marker refinement); study's law, the vertex
     /// force constant `k_b/(k_s Δx)` ([`crate::scene::bending_constant`]); seed 0 (no bending). Default
-    /// ([`CellShape::default_bending`]): exact, 0.005 (circular, bullet) or 0.01 (biconcave, parachute), a
-    /// regularisation \[assumption\]. Note: this ratio is per lattice spacing, so the physical modulus falls as
-    /// Δx² when `n_h` grows.
+    /// ([`CellShape::default_bending`]): 0 for circular and bullet cells (the study's), exact 0.01 for biconcave
+    /// and parachute cells (a regularisation \[assumption\]). Note: this ratio is per lattice spacing, so the
+    /// physical modulus falls as Δx² when `n_h` grows.
     pub bending_ratio: f64,
     /// Bending law of the cell when `bending_ratio > 0` (physics.md §6.1, §10.5); default `exact` (`seed` is the
     /// study's force law, `k_b = bending_ratio·k_s·Δx` a force). `exact` is −∇ of `E = ½ k_b Σ (θ − θ₀)²` about the
@@ -573,15 +567,27 @@ impl Default for AdhesionConfig {
     }
 }
 
-/// MLS kernel choice (physics.md §5.2).
 /// Transfer kernel of the immersed boundary (`ibm.kernel`), physics.md §5.2–5.5: an accuracy/cost knob.
+///
+/// Default `mls_cubic_spline` \[assumption, measured\]. physics.md §5.2 reads the study's MLS weight as the
+/// exponential `exp[−(r/0.3)²]` of the de Tullio group's code (its `part.in`); the same code's `mls_mod` defaults
+/// to the cubic spline. The exponential weight is nearly nearest-node interpolation and is not translation
+/// invariant: a marker's self-coupling `Σφ_k²` varies by a factor 3.8 across a grid cell, against 1.95 for the
+/// cubic spline and exactly 1 for Roma 3-point and Peskin 4-point (`crates/ibm-mls/tests/self_coupling.rs`).
+/// Markers of one membrane sitting at different offsets then respond differently to the same force, and over the
+/// 10⁵–10⁶ steps of a scene the chain drifts into marker-scale bunching that nothing restores. Measured at
+/// N_H = 30 (τ = 1), exponential against cubic spline: the circular Cell Alone δp keeps growing after t·u_max/H ≈ 2.5
+/// (0.0170 at 2, 0.0449 at 5) against a plateau (0.0158 at 2, 0.0163 at 5); the bending-free circular cell over a
+/// rigid h/b = 0.5 particle folds at t·u_max/H = 2.20 against running to 5; the soft Particle Alone h/b = 0.25
+/// folds at 4.64 against running to 5 (so do Roma 3-point and Peskin 4-point). docs/reproduction.md has the matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum KernelKind {
-    /// MLS, linear basis, exponential weight exp[−(r/0.3)²], support 1.5Δx (the study's, default).
-    #[default]
+    /// MLS, linear basis, exponential weight exp[−(r/0.3)²], support 1.5Δx (physics.md §5.2's reading of the
+    /// study's; the default until the drift above was measured).
     MlsExponential,
-    /// MLS, linear basis, cubic-spline weight, support 1.6Δx.
+    /// MLS, linear basis, cubic-spline weight, support 1.6Δx (default).
+    #[default]
     MlsCubicSpline,
     /// Roma, Grotberg & Peskin (1999) 3-point tensor-product delta.
     Roma3,
@@ -643,7 +649,7 @@ pub enum SpreadingKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct IbmConfig {
-    /// Transfer kernel; default `mls_exponential`.
+    /// Transfer kernel; default `mls_cubic_spline` ([`KernelKind`] says why).
     pub kernel: KernelKind,
     /// Multi-direct forcing iterations for velocity-prescribing bodies (rigid, fixed), accepted 1–50; default 1.
     /// Each adds one interpolation and one spreading per marker and lowers the no-slip residual.
@@ -669,7 +675,7 @@ pub struct IbmConfig {
 impl Default for IbmConfig {
     fn default() -> Self {
         Self {
-            kernel: KernelKind::MlsExponential,
+            kernel: KernelKind::MlsCubicSpline,
             iterations: 1,
             spreading: SpreadingKind::Plain,
             load_method: LoadMethod::Probe,

@@ -869,7 +869,7 @@ impl ParameterTable {
                 "",
                 None,
                 None,
-                "seed (mls_exponential) / option",
+                "assumption (mls_cubic_spline; seed reading mls_exponential) / option",
             ));
             rows.push(row(
                 "multi-direct forcing iterations",

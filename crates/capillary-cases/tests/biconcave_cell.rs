@@ -44,7 +44,7 @@ fn biconcave_shape_defaults_are_one_lattice_spacing_and_exact_bending() {
         (0.01, BendingLaw::Exact),
         "biconcave default bending"
     );
-    // explicit keys win over the shape defaults; circular cells keep 0.5Δx markers and the same bending
+    // explicit keys win over the shape defaults; circular cells keep 0.5Δx markers and the study's k_b = 0
     let mut text = BICONCAVE_ALONE.to_string();
     text.push_str("marker_spacing = 0.75\nbending_ratio = 0.0\n");
     let c = SceneConfig::from_toml_str(&text, "<test>")
@@ -61,9 +61,9 @@ fn biconcave_shape_defaults_are_one_lattice_spacing_and_exact_bending() {
     .unwrap();
     assert_eq!(
         (c.marker_spacing, c.bending_ratio, c.bending_law),
-        (0.5, 0.005, BendingLaw::Exact),
-        "circular cell defaults: 0.5Δx markers, exact bending B = 0.005 k_s Δx², i.e. the measured vertex \
-         constant 0.01 k_s Δx (CellShape::default_bending)"
+        (0.5, 0.0, BendingLaw::Exact),
+        "circular cell defaults: 0.5Δx markers and the study's k_b = 0 (CellShape::default_bending: with the \
+         cubic-spline kernel the squeezed circular cell needs no regularisation, tests/squeezed_cell.rs)"
     );
     assert_eq!(
         CellShape::Parachute.default_bending(),
@@ -91,14 +91,15 @@ fn biconcave_cell_alone_runs_20000_steps_intact_with_its_area() {
 
 #[test]
 fn biconcave_cell_at_half_lattice_spacing_self_intersects_without_the_cure() {
-    // the configuration before the shape defaults: 0.5Δx markers, no bending (measured: edges two apart cross at
-    // step 3 833). Bending does not cure it (crate README), so this pins why the default spacing is 1Δx.
+    // the configuration before the shape defaults: 0.5Δx markers, no bending (measured: edges cross at step 69 888,
+    // t·u_max/H = 1.29, with the default cubic-spline kernel; at step 3 833 with the exponential MLS weight). Bending
+    // does not cure it (crate README), so this pins why the default spacing is 1Δx. ≈ 15 s.
     let mut text = BICONCAVE_ALONE.to_string();
     text.push_str("marker_spacing = 0.5\nbending_ratio = 0.0\n");
     let cfg = SceneConfig::from_toml_str(&text, "<test>").unwrap();
-    match run(&cfg, 6_000) {
+    match run(&cfg, 80_000) {
         Ok(worst) => panic!(
-            "the 0.5Δx biconcave cell ran 6 000 steps intact (max |A/A0 - 1| = {worst:e}): the instability the \
+            "the 0.5Δx biconcave cell ran 80 000 steps intact (max |A/A0 - 1| = {worst:e}): the instability the \
              shape defaults work around is gone, revisit CellShape::default_marker_spacing"
         ),
         Err((k, e)) => assert!(
@@ -138,11 +139,14 @@ fn study_sweep_cells_take_their_shape_defaults() {
 #[test]
 fn a_run_that_fails_says_when_and_which_body_and_leaves_its_time_series() {
     // the 0.5Δx biconcave cell of the test above, through `run_case`: the error names the step, the simulated
-    // time and the body, and the run directory keeps what was computed up to the failure
+    // time and the body, and the run directory keeps what was computed up to the failure. With the exponential
+    // MLS weight it fails within 4 000 steps (with the default kernel at step 69 888), which keeps this test short.
     use capillary_cases::error::CasesError;
     use capillary_cases::run::{RunOptions, run_case};
     let mut text = BICONCAVE_ALONE.to_string();
-    text.push_str("marker_spacing = 0.5\nbending_ratio = 0.0\n[output]\nvtk = false\n");
+    text.push_str(
+        "marker_spacing = 0.5\nbending_ratio = 0.0\n[output]\nvtk = false\n[ibm]\nkernel = \"mls_exponential\"\n",
+    );
     let cfg = SceneConfig::from_toml_str(&text, "<test>").unwrap();
     let dir = std::env::temp_dir().join(format!("capillary-fail-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

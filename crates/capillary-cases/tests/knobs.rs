@@ -55,10 +55,13 @@ fn collision_and_kernel_choices_are_built() {
         matches!(d.fluid, Fluid::Bgk(_)),
         "default collision is BGK (the study's)"
     );
-    assert!(matches!(
-        d.ibm.as_ref().unwrap().kernel(),
-        SceneKernel::MlsExponential(_)
-    ));
+    assert!(
+        matches!(
+            d.ibm.as_ref().unwrap().kernel(),
+            SceneKernel::MlsCubicSpline(_)
+        ),
+        "default kernel is the MLS cubic spline (KernelKind)"
+    );
 }
 
 #[test]
