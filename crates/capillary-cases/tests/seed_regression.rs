@@ -1,12 +1,11 @@
 //! Qualitative regression against the seed's reported outcomes (physics.md §9.5). Long (≈ 100 s each at the
 //! default N_H = 30, simulated Re = 0.1), so ignored; run with `cargo test -p capillary-cases --release -- --ignored`.
 //!
-//! Measured on 2026-12-15 with the defaults (explicit-force membrane coupling, cell marker spacing 0.5 Δx, the
-//! regularising cell bending B = 0.005 k_s Δx² of `CellShape::default_bending`; study sweep, docs/reproduction.md):
-//! - Cell Alone, circular: δp(t·u_max/H = 5) = 0.0449 (= its max), seed 0.034 → NOT met (+32 %; 0.0555 without the
-//!   bending, 2026-12-14). δp falls with N_H (docs/reproduction.md, the resolution ladder).
-//! - Fixed rigid particle, h/b = 1: δp_max = 0.0590 at t* = 1.22 (0.0593 without the bending), seed 0.088 → NOT
-//!   met (−33 %).
+//! Measured on 2026-12-15 (fifth session) with the defaults (explicit-force membrane coupling, MLS cubic-spline
+//! kernel, cell marker spacing 0.5 Δx, the study's k_b = 0 for the circular cell; study sweep, docs/reproduction.md):
+//! - Cell Alone, circular: δp(t·u_max/H = 5) = 0.0183 (max 0.0216 at t* = 0.74), seed 0.034 → NOT met (−46 %).
+//!   With the exponential MLS weight it was 0.0449–0.0555 and still rising: the kernel's drift (crate README).
+//! - Fixed rigid particle, h/b = 1: δp_max = 0.0611 at t* = 2.26, seed 0.088 → NOT met (−31 %).
 //!
 //! The assertions use the seed's numbers with a 25 % tolerance, so both tests currently fail; they are kept as
 //! the honest statement of the gap.
@@ -37,7 +36,7 @@ fn run(cfg: &capillary_cases::config::SceneConfig) -> capillary_cases::observabl
 }
 
 #[test]
-#[ignore = "≈60 s; seed δp → 0.034 not met (measured 0.0449, see module doc)"]
+#[ignore = "≈60 s; seed δp → 0.034 not met (measured 0.0183, see module doc)"]
 fn cell_alone_perimeter_change_matches_the_seed() {
     let cfg = capillary_cases::scenes::find("cell_alone")
         .unwrap()
@@ -52,7 +51,7 @@ fn cell_alone_perimeter_change_matches_the_seed() {
 }
 
 #[test]
-#[ignore = "≈70 s; seed δp_max = 0.088 not met (measured 0.0590, see module doc)"]
+#[ignore = "≈70 s; seed δp_max = 0.088 not met (measured 0.0611, see module doc)"]
 fn fixed_particle_hb1_perimeter_peak_matches_the_seed() {
     let mut cfg = capillary_cases::scenes::find("cell_over_adhering_particle")
         .unwrap()

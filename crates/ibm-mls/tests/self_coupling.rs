@@ -7,7 +7,7 @@
 //! Numerica 11:479, §6) builds his 4-point function so that `Σ_j δ(r − j)² = 3/8` for every `r`; the Roma–Grotberg–
 //! Peskin (1999, J. Comput. Phys. 153:509) 3-point function has `1/2`. The tensor products are then exactly
 //! invariant in 2D (`9/64` and `1/4`). The MLS kernels are not: their variation across a cell is measured here and
-//! quoted in the crate README and capillary-cases' `particle.kernel` choice.
+//! quoted in capillary-cases' `KernelKind` (why its default is the cubic spline).
 //!
 //! `cargo test -p ibm-mls --release --test self_coupling -- --nocapture` prints the table.
 
