@@ -51,10 +51,12 @@ fn tensor_kernels_have_a_constant_self_coupling() {
 
 #[test]
 fn mls_self_coupling_varies_across_the_cell() {
-    // Measured characterisation (this crate's kernels, physics.md §5.2 weights): the narrow exponential weight
-    // exp[−(r/0.3)²] (r_w = 1.5Δx) is close to nearest-node interpolation, so S falls from ≈ 1 on a node to ≈ 1/4
-    // at a cell centre; the cubic spline (r_w = 1.6Δx) varies much less. The bounds bracket the measured values
-    // (printed) so that a change of either weight shows here.
+    // The bounds are the exponential weight's analytic limits, not fitted values. At a cell centre the MLS weights of
+    // the four corner nodes are equal by symmetry and, with the outer nodes' weights ≈ e⁻¹⁰ of theirs, carry the
+    // partition of unity alone: φ = 1/4 each, S = 4 · (1/4)² = 1/4. On a node the weight exp[−(r/0.3)²] (r in units
+    // of r_w = 1.5Δx) gives its neighbours e^(−(1/1.5)²/0.09) ≈ 0.007 of the centre's, so φ is nearly the Kronecker
+    // delta and S → 1 (nearest-node limit). The cubic spline (r_w = 1.6Δx) spreads a node over its neighbours and
+    // varies less. Printed: exponential [0.2500, 0.9449] (×3.8), cubic spline [0.2496, 0.4860] (×1.95).
     let (elo, ehi) = self_coupling_range(MlsExponential::default());
     let (clo, chi) = self_coupling_range(MlsCubic::default());
     println!(
@@ -66,9 +68,12 @@ fn mls_self_coupling_varies_across_the_cell() {
         chi / clo
     );
     assert!(
-        ehi / elo > 2.0,
-        "MLS exponential: S max/min = {} expected > 2 (narrow weight α = 0.3, measured)",
-        ehi / elo
+        (elo - 0.25).abs() < 1e-3,
+        "MLS exponential: min S = {elo}, expected 1/4 (four equal corner weights at the cell centre)"
+    );
+    assert!(
+        ehi > 0.9,
+        "MLS exponential: max S = {ehi}, expected near 1 (nearest-node limit on a node, neighbours' weight ≈ 0.007)"
     );
     assert!(
         chi / clo < ehi / elo,
