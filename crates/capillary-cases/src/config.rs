@@ -417,16 +417,20 @@ pub struct ParticleConfig {
     pub density_ratio: f64,
     /// Capillary number of a soft particle \[–\]; seed 10⁻³ (ignored unless `mechanics = "soft"`).
     pub ca: f64,
-    /// Bending stiffness of a soft particle, read as the cell's `bending_ratio` (exact law: the modulus
-    /// `B/(k_s Δx²)`, vertex constant `B/ℓ₀`; study's law: `k_b/(k_s Δx)`); default 0.5 (at the default 1Δx
-    /// markers the vertex constant 0.5 k_s Δx) \[assumption, physics.md §10.5: the
-    /// study does not give it. Measured at N_H = 30 with the exact law: a rectangle with only stretching and area
-    /// penalty has zero-energy shape modes and shears with the flow (its downstream corner moves with the fluid,
-    /// folding by t·u_max/H ≈ 0.4), 0.1 folds by 0.45; 1 holds the shape but the detached, tilting particle of the
-    /// default scene diverges at t·u_max/H ≈ 4–4.5; 0.5 runs that scene to t·u_max/H = 5 (crate README)\].
-    pub bending_ratio: f64,
+    /// Bending stiffness of a soft particle relative to its size, `B/(k_s b²)` with `b = phys_base` (for circles
+    /// too) \[–\]; default 1/128 = 0.0078125, accepted [0, 1]. A physical group: the bending modulus
+    /// `B = bending_size_ratio · k_s · b²` \[J per unit depth\] does not change with `lattice.n_h` or the marker
+    /// spacing (exact law: vertex constant `B/ℓ₀`; study's law: `k_b = B/Δx`, a force). The default is
+    /// `B = 0.5 k_s Δx²` at N_H = 30 (b = 8Δx), the value measured there \[assumption, physics.md §10.5: the study
+    /// does not give it. Measured at N_H = 30 with the exact law, in units of `k_s Δx²`: a rectangle with only
+    /// stretching and area penalty has zero-energy shape modes and shears with the flow (its downstream corner
+    /// moves with the fluid, folding by t·u_max/H ≈ 0.4), 0.1 folds by 0.45; 1 holds the shape but the detached,
+    /// tilting particle of the default scene diverges at t·u_max/H ≈ 4–4.5; 0.5 runs that scene to t·u_max/H = 5
+    /// (crate README)\]. The sixth session replaced the former `bending_ratio = B/(k_s Δx²)`, whose physical
+    /// modulus fell as Δx² under refinement, leaving a hollow rectangle without shear stiffness in the limit.
+    pub bending_size_ratio: f64,
     /// Bending law of a soft particle; default `exact` (−∇ of ½k_b(θ − θ₀)², energy-consistent); `seed` is the
-    /// study's force law (not a gradient; at `bending_ratio = 1` it lets the enclosed area grow).
+    /// study's force law (not a gradient; at `B = k_s Δx²` it lets the enclosed area grow).
     pub bending_law: BendingLaw,
     /// Smallest wall gap of a **soft** particle's base in the fluid, over `Δx` \[–\]; default 0.5, accepted
     /// [0, 2]. The explicit immersed-boundary coupling of a membrane within ≲ 0.3Δx of the on-node wall is
@@ -434,7 +438,10 @@ pub struct ParticleConfig {
     /// When `phys_gap` is below it, the particle is lifted by `δ = min_wall_gap·Δx − phys_gap` and the bonds and the
     /// particle–wall repulsion are measured from a virtual wall at `y = δ`, so `λ`, `y_cr` and the bond forces are
     /// those of `phys_gap` \[assumption: the sub-grid gap is not resolved either way\]. Rigid particles are
-    /// direct-forced and sit at `phys_gap` (stable at any gap).
+    /// direct-forced and sit at `phys_gap` (stable at any gap). A larger lift trades anchoring for stability
+    /// (measured on the study matrix's 24 soft cases, crate README): at 1.0 20 of 24 run instead of 14, but the
+    /// particles slide about three times as far and the default scene's particle detaches; at 1.5 the thick
+    /// particles slide ahead of the cell, which never reaches them.
     pub min_wall_gap: f64,
     /// Area-penalty coefficient `k_a` of a soft particle \[–\]; default 1.
     pub area_penalty: f64,
@@ -454,7 +461,7 @@ impl Default for ParticleConfig {
             phys_gap: 12.5e-9,
             density_ratio: 1.1,
             ca: 1.0e-3,
-            bending_ratio: 0.5,
+            bending_size_ratio: 1.0 / 128.0,
             bending_law: BendingLaw::Exact,
             area_penalty: 1.0,
             marker_spacing: 0.5,
@@ -478,6 +485,12 @@ impl ParticleConfig {
     /// Centroid `(x, y)` \[m\]: `y = gap + h/2` (before any numerical lift, [`ParticleConfig::lift`]).
     pub fn phys_center(&self) -> [f64; 2] {
         [self.phys_x, self.phys_gap + 0.5 * self.phys_height()]
+    }
+    /// The particle's bending modulus over `k_s Δx²` for a lattice spacing `dx` \[–\]:
+    /// `bending_size_ratio · (b/Δx)²` (see [`ParticleConfig::bending_size_ratio`]; 0.5 at N_H = 30).
+    pub fn bending_ratio_dx(&self, dx: f64) -> f64 {
+        let b = self.phys_base / dx;
+        self.bending_size_ratio * b * b
     }
     /// Numerical lift of a soft particle's base \[m\] for a lattice spacing `dx`:
     /// `max(0, min_wall_gap·Δx − phys_gap)`; 0 for rigid and fixed particles (see [`ParticleConfig::min_wall_gap`]).
@@ -1242,10 +1255,10 @@ impl SceneConfig {
             "in [0, 2] lattice spacings",
         )?;
         check(
-            "particle.bending_ratio",
-            p.bending_ratio,
-            (0.0..=10.0).contains(&p.bending_ratio),
-            "in [0, 10]",
+            "particle.bending_size_ratio",
+            p.bending_size_ratio,
+            (0.0..=1.0).contains(&p.bending_size_ratio),
+            "in [0, 1] (B/(k_s b²))",
         )?;
         check(
             "particle.area_penalty",

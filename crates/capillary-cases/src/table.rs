@@ -408,11 +408,15 @@ fn row(
 /// `k_b = ratio·k_s Δx` \[N\], the exact law as the continuum modulus `B = ratio·k_s Δx²` \[J\]
 /// ([`crate::scene::bending_constant`]). `symbols` are the two laws' symbols.
 #[allow(clippy::too_many_arguments)]
+/// `ratio` is `B/(k_s Δx²)` (exact law) or `k_b/(k_s Δx)` (study's law); `group` overrides the dimensionless
+/// column (the particle's `B/(k_s b²)`).
+#[allow(clippy::too_many_arguments)]
 fn bending_row(
     body: &str,
     symbols: [&'static str; 2],
     law: crate::config::BendingLaw,
     ratio: f64,
+    group: Option<(&'static str, f64)>,
     ks: f64,
     conv: &UnitConverter,
     source: &'static str,
@@ -424,7 +428,7 @@ fn bending_row(
             Some(conv.force_to_physical(ratio * ks)),
             "N",
             Some(ratio * ks),
-            Some(("k_b/(k_s Δx)", ratio)),
+            Some(group.unwrap_or(("k_b/(k_s Δx)", ratio))),
             source,
         ),
         crate::config::BendingLaw::Exact => row(
@@ -433,7 +437,7 @@ fn bending_row(
             Some(conv.force_to_physical(ratio * ks) * conv.dx()),
             "J",
             Some(ratio * ks),
-            Some(("B/(k_s Δx²)", ratio)),
+            Some(group.unwrap_or(("B/(k_s Δx²)", ratio))),
             source,
         ),
     }
@@ -596,6 +600,7 @@ impl ParameterTable {
                 ["k_b", "B"],
                 c.bending_law,
                 c.bending_ratio,
+                None,
                 ks,
                 conv,
                 bending_source,
@@ -698,7 +703,8 @@ impl ParameterTable {
                     "particle",
                     ["k_b,P", "B_P"],
                     p.bending_law,
-                    p.bending_ratio,
+                    p.bending_ratio_dx(conv.dx()),
+                    Some(("B/(k_s b²)", p.bending_size_ratio)),
                     ks,
                     conv,
                     "assumption",

@@ -213,3 +213,43 @@ fn soft_particle_is_lifted_and_its_bonds_start_at_rest() {
     r.particle.as_mut().unwrap().mechanics = ParticleMechanics::Rigid;
     assert_eq!(r.particle.as_ref().unwrap().lift(1e-7), 0.0);
 }
+
+/// The soft particle's bending modulus is a physical group, `B = bending_size_ratio · k_s b²`, so trading
+/// resolution does not soften the particle (before the sixth session it was `B = 0.5 k_s Δx²`, which fell as
+/// (30/N_H)²). Reference: `k_s = ρνu_max/Ca` from the config (physics.md §1.2), not the code's converter.
+#[test]
+fn particle_bending_modulus_does_not_change_with_resolution() {
+    use capillary_cases::table::ParameterTable;
+    let mut b_phys = Vec::new();
+    for n_h in [30usize, 45, 60] {
+        let mut c = soft_cfg();
+        c.lattice.n_h = n_h;
+        let conv = c.validate().unwrap();
+        let p = c.particle.as_ref().unwrap();
+        let ch = &c.channel;
+        let k_s = ch.phys_rho * ch.phys_nu * ch.phys_u_max / p.ca;
+        let expected = p.bending_size_ratio * k_s * p.phys_base * p.phys_base;
+        let table = ParameterTable::new(&c, &conv).unwrap();
+        let row = table.rows.iter().find(|r| r.symbol == "B_P").unwrap();
+        let got = row.si.unwrap();
+        assert!(
+            ((got - expected) / expected).abs() < 1e-9,
+            "N_H = {n_h}: B_P = {got:e} J, expected bending_size_ratio·k_s·b² = {expected:e} J"
+        );
+        // in lattice units the same modulus is B/(k_s Δx²) = bending_size_ratio·(b/Δx)²: 0.5 at N_H = 30
+        let b_dx = p.phys_base / conv.dx();
+        assert!(
+            (p.bending_ratio_dx(conv.dx()) - p.bending_size_ratio * b_dx * b_dx).abs() < 1e-12,
+            "N_H = {n_h}: B/(k_s Δx²)"
+        );
+        b_phys.push(got);
+    }
+    assert!(
+        (soft_cfg().particle.unwrap().bending_ratio_dx(7.5e-6 / 30.0) - 0.5).abs() < 1e-12,
+        "default: B = 0.5 k_s Δx² at N_H = 30 (the value measured there, crate README)"
+    );
+    assert!(
+        (b_phys[0] - b_phys[2]).abs() <= 1e-9 * b_phys[0],
+        "B_P at N_H = 30 and 60: {b_phys:?}"
+    );
+}

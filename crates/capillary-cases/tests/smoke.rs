@@ -61,7 +61,7 @@ fn soft_particle_with_exact_bending_builds_and_steps() {
         .toml
         .replace(
             "mechanics = \"soft\"",
-            "mechanics = \"soft\"\nbending_law = \"exact\"\nbending_ratio = 0.1",
+            "mechanics = \"soft\"\nbending_law = \"exact\"\nbending_size_ratio = 0.0015625",
         );
     let mut cfg = capillary_cases::config::SceneConfig::from_toml_str(&text, "t").unwrap();
     assert_eq!(
