@@ -299,13 +299,16 @@ fn sigma_map(steps: u64) -> Map {
     }
 }
 
-/// The σ map's scene: particle_alone with a rigid particle (h/b = 0.75) at N_H = 12, τ = 1, Re = `re`.
+/// The σ map's scene: particle_alone with a rigid particle (h/b = 0.75, markers 0.5Δx) at N_H = 12, τ = 1, Re = `re`.
 fn sigma_scene(re: f64) -> SceneConfig {
     let mut cfg = base_scene("particle_alone", 12);
     cfg.lattice.tau = Some(1.0);
     cfg.lattice.simulated_re = Some(re);
     cfg.lattice.mach_limit = 0.3;
     cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Rigid;
+    // the rigid particle's spacing of the registered rigid scenes and of `tests/stability.rs` (particle_alone's
+    // 1Δx is its soft particle's; at 1Δx the rigid particle reaches the wall by step 139)
+    cfg.particle.as_mut().unwrap().marker_spacing = 0.5;
     if cfg.adhesion.is_none() {
         cfg.adhesion = Some(Default::default());
     }
