@@ -407,7 +407,6 @@ fn row(
 /// The bending row of a membrane (`body` = "cell" or "particle"): the study's law as a vertex force constant
 /// `k_b = ratio·k_s Δx` \[N\], the exact law as the continuum modulus `B = ratio·k_s Δx²` \[J\]
 /// ([`crate::scene::bending_constant`]). `symbols` are the two laws' symbols.
-#[allow(clippy::too_many_arguments)]
 /// `ratio` is `B/(k_s Δx²)` (exact law) or `k_b/(k_s Δx)` (study's law); `group` overrides the dimensionless
 /// column (the particle's `B/(k_s b²)`).
 #[allow(clippy::too_many_arguments)]
