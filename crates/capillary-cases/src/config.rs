@@ -439,9 +439,9 @@ pub struct ParticleConfig {
     /// particle–wall repulsion are measured from a virtual wall at `y = δ`, so `λ`, `y_cr` and the bond forces are
     /// those of `phys_gap` \[assumption: the sub-grid gap is not resolved either way\]. Rigid particles are
     /// direct-forced and sit at `phys_gap` (stable at any gap). A larger lift trades anchoring for stability
-    /// (measured on the study matrix's 24 soft cases, crate README): at 1.0 20 of 24 run instead of 14, but the
-    /// particles slide about three times as far and the default scene's particle detaches; at 1.5 the thick
-    /// particles slide ahead of the cell, which never reaches them.
+    /// (measured on the study matrix's 24 soft cases, crate README): at 0.75 22 of 24 run instead of 14 and at
+    /// 1.0 20, but the particles slide 2.5–3 times as far and the default scene's particle detaches; at 1.5 the
+    /// thick particles slide ahead of the cell, which never reaches them.
     pub min_wall_gap: f64,
     /// Area-penalty coefficient `k_a` of a soft particle \[–\]; default 1.
     pub area_penalty: f64,
