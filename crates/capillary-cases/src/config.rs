@@ -486,10 +486,10 @@ impl ParticleConfig {
     pub fn phys_center(&self) -> [f64; 2] {
         [self.phys_x, self.phys_gap + 0.5 * self.phys_height()]
     }
-    /// The particle's bending modulus over `k_s Δx²` for a lattice spacing `dx` \[–\]:
+    /// The particle's bending modulus over `k_s Δx²` on the converter's lattice \[–\]:
     /// `bending_size_ratio · (b/Δx)²` (see [`ParticleConfig::bending_size_ratio`]; 0.5 at N_H = 30).
-    pub fn bending_ratio_dx(&self, dx: f64) -> f64 {
-        let b = self.phys_base / dx;
+    pub fn bending_ratio_lattice(&self, conv: &UnitConverter) -> f64 {
+        let b = conv.length_to_lattice(self.phys_base);
         self.bending_size_ratio * b * b
     }
     /// Numerical lift of a soft particle's base \[m\] for a lattice spacing `dx`:

@@ -297,7 +297,7 @@ impl Scene {
                             .map_err(|e| phys("particle membrane", e))?;
                         }
                         if p.bending_size_ratio > 0.0 {
-                            let ratio = p.bending_ratio_dx(units.dx());
+                            let ratio = p.bending_ratio_lattice(&units);
                             let k_b = bending_constant(p.bending_law, ratio, k_s, m.mesh())?;
                             match p.bending_law {
                                 crate::config::BendingLaw::Seed => m.add_model(

@@ -702,7 +702,7 @@ impl ParameterTable {
                     "particle",
                     ["k_b,P", "B_P"],
                     p.bending_law,
-                    p.bending_ratio_dx(conv.dx()),
+                    p.bending_ratio_lattice(conv),
                     Some(("B/(k_s b²)", p.bending_size_ratio)),
                     ks,
                     conv,

@@ -216,16 +216,19 @@ fn soft_particle_is_lifted_and_its_bonds_start_at_rest() {
 
 /// The soft particle's bending modulus is a physical group, `B = bending_size_ratio · k_s b²`, so trading
 /// resolution does not soften the particle (before the sixth session it was `B = 0.5 k_s Δx²`, which fell as
-/// (30/N_H)²). Reference: `k_s = ρνu_max/Ca` from the config (physics.md §1.2), not the code's converter.
+/// (30/N_H)²). References independent of the converter: `k_s = ρνu_max/Ca` in SI (physics.md §1.2) for the table,
+/// and for the membrane the scene builds `k_s,lu = ν_lu u_lu/Ca` with `ν_lu = (τ − ½)/3`, `u_lu = Re_sim ν_lu/N_H`
+/// (physics.md §2.1), `B_lu = ratio·(b/Δx)² k_s,lu` and the exact law's vertex constant `k_b = B_lu/ℓ̄₀`.
 #[test]
 fn particle_bending_modulus_does_not_change_with_resolution() {
     use capillary_cases::table::ParameterTable;
+    use membrane::Model;
     let mut b_phys = Vec::new();
     for n_h in [30usize, 45, 60] {
         let mut c = soft_cfg();
         c.lattice.n_h = n_h;
         let conv = c.validate().unwrap();
-        let p = c.particle.as_ref().unwrap();
+        let p = c.particle.clone().unwrap();
         let ch = &c.channel;
         let k_s = ch.phys_rho * ch.phys_nu * ch.phys_u_max / p.ca;
         let expected = p.bending_size_ratio * k_s * p.phys_base * p.phys_base;
@@ -236,20 +239,52 @@ fn particle_bending_modulus_does_not_change_with_resolution() {
             ((got - expected) / expected).abs() < 1e-9,
             "N_H = {n_h}: B_P = {got:e} J, expected bending_size_ratio·k_s·b² = {expected:e} J"
         );
-        // in lattice units the same modulus is B/(k_s Δx²) = bending_size_ratio·(b/Δx)²: 0.5 at N_H = 30
-        let b_dx = p.phys_base / conv.dx();
-        assert!(
-            (p.bending_ratio_dx(conv.dx()) - p.bending_size_ratio * b_dx * b_dx).abs() < 1e-12,
-            "N_H = {n_h}: B/(k_s Δx²)"
-        );
         b_phys.push(got);
+        // the membrane the scene builds carries that modulus
+        let tau = c.lattice.tau.unwrap();
+        let re = c.lattice.simulated_re.unwrap();
+        let nu = (tau - 0.5) / 3.0;
+        let k_s_lu = nu * (re * nu / n_h as f64) / p.ca;
+        let b_lu = p.phys_base / (ch.phys_height / n_h as f64);
+        let modulus_lu = p.bending_size_ratio * b_lu * b_lu * k_s_lu;
+        let s = Scene::build(&c, &BuildOptions::default()).unwrap();
+        let Some(Particle::Soft(m)) = &s.particle else {
+            panic!("soft particle")
+        };
+        let mesh = m.membrane.mesh();
+        let l0 = mesh.rest_perimeter() / mesh.len() as f64;
+        let k_b = m
+            .membrane
+            .models()
+            .iter()
+            .find_map(|md| match md {
+                Model::ExactBending(b) => Some(b.k_b()),
+                _ => None,
+            })
+            .expect("the soft particle has exact bending");
+        assert!(
+            ((k_b - modulus_lu / l0) / k_b).abs() < 1e-9,
+            "N_H = {n_h}: built vertex constant k_b = {k_b:e}, expected B_lu/ℓ̄₀ = {:e}",
+            modulus_lu / l0
+        );
     }
-    assert!(
-        (soft_cfg().particle.unwrap().bending_ratio_dx(7.5e-6 / 30.0) - 0.5).abs() < 1e-12,
-        "default: B = 0.5 k_s Δx² at N_H = 30 (the value measured there, crate README)"
-    );
     assert!(
         (b_phys[0] - b_phys[2]).abs() <= 1e-9 * b_phys[0],
         "B_P at N_H = 30 and 60: {b_phys:?}"
+    );
+}
+
+/// A config written for the former key is refused, naming the key and its replacement (no silent default).
+#[test]
+fn the_former_particle_bending_key_is_refused_naming_the_new_one() {
+    let text = capillary_cases::DEFAULT_SCENE_TOML
+        .replace("bending_size_ratio = 0.0078125", "bending_ratio = 0.5");
+    assert!(text.contains("bending_ratio = 0.5"), "edit applied");
+    let e = SceneConfig::from_toml_str(&text, "<old>")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bending_ratio") && e.contains("bending_size_ratio"),
+        "the error should name the unknown key and the accepted one: {e}"
     );
 }
