@@ -330,14 +330,26 @@ fn reynolds_edge_inside_is_accepted_outside_is_refused() {
 
 #[test]
 fn weak_bonds_on_a_coarse_grid_are_stopped_at_the_wall_not_garbage() {
-    // The seed's σ̃ = 1 at N_H = 12 with the exponential MLS weight (the default until the fifth session, with
-    // which map 3 was measured): the rigid particle sinks into the wall; the wall contact stops it with a typed
-    // error naming the vertex and its signed distance (measured at step 193).
+    // The seed's σ̃ = 1 at N_H = 12 with the exponential MLS weight (the default until the fifth session) and the
+    // particle–wall repulsion cut off hard (the default until the seventh session; its jump at the 6.25 nm
+    // cut-off is C·100^(5/2) = 0.88 lu at N_H = 12): the rigid particle sinks into the wall; the wall contact
+    // stops it with a typed error naming the vertex and its signed distance (measured at step 193).
     let mut cfg = particle(0.1, 1.0);
     cfg.ibm.kernel = capillary::capillary_cases::config::KernelKind::MlsExponential;
+    cfg.contact.particle_wall_truncation = capillary::membrane::Truncation::Hard;
     let o = scene_outcome(&cfg, SCENE_STEPS, 100);
-    assert_stopped(&o, "σ̃ = 1, Re = 0.1, N_H = 12, mls_exponential");
+    assert_stopped(
+        &o,
+        "σ̃ = 1, Re = 0.1, N_H = 12, mls_exponential, hard cut-off",
+    );
     assert!(o.message().contains("from the wall"), "{}", o.message());
+    // the force-shifted contact (default) removes that kick: the same particle stays out of the wall (measured,
+    // seventh session; docs/stability.md, gap 4)
+    cfg.contact.particle_wall_truncation = capillary::membrane::Truncation::ForceShifted;
+    assert_stable(
+        &scene_outcome(&cfg, SCENE_STEPS, 100),
+        "σ̃ = 1, Re = 0.1, N_H = 12, mls_exponential, force-shifted contact",
+    );
     // with the default cubic-spline weight the same particle stays out of the wall for the whole run (measured;
     // docs/stability.md, gap 4)
     assert_stable(

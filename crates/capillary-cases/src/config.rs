@@ -711,6 +711,14 @@ pub struct ContactConfig {
     /// length, so it never acts on a particle at rest) \[assumption: keeps a soft particle's base vertices out of
     /// the wall; the seed states only bonds between particle and wall\]. 0 disables it.
     pub phys_particle_wall_range: f64,
+    /// Cut-off of the particle–wall repulsion: `force_shifted` (default), `F(d) − F(d_c)` below `d_c`, continuous
+    /// at the cut-off; or `hard`, the literal law up to `d_c` (the default until the seventh session). The
+    /// particle–wall cut-off is so short that the hard truncation's jump, `F(d_c) = C (Δx/d_c)^{5/2}`, is
+    /// 0.089 lu ≈ 1.9 k_s at N_H = 30 (d_c = 0.025Δx): a kick on every base vertex that grazes the range, which the
+    /// explicit coupling turns into vertex jumps of ~30 u_max Δt per step (crate README, "Soft particles").
+    /// The body–body and body–wall contacts of the cell keep the seed's literal law (`hard`; their jump at
+    /// `repulsion_range` = 1.5Δx is 3.2·10⁻⁶ lu) \[assumption\].
+    pub particle_wall_truncation: membrane::Truncation,
 }
 
 impl Default for ContactConfig {
@@ -719,6 +727,7 @@ impl Default for ContactConfig {
             repulsion_range: 1.5,
             repulsion_strength: 1e-4 / (8.0 * std::f64::consts::SQRT_2),
             phys_particle_wall_range: 6.25e-9,
+            particle_wall_truncation: membrane::Truncation::ForceShifted,
         }
     }
 }

@@ -867,6 +867,35 @@ impl ParameterTable {
                 None,
                 "seed",
             ));
+            if let Some(p) = &cfg.particle
+                && p.mechanics != ParticleMechanics::Fixed
+                && cfg.contact.phys_particle_wall_range > 0.0
+            {
+                let d_pw = cfg.contact.phys_particle_wall_range;
+                let d_lu = conv.length_to_lattice(d_pw);
+                let truncation = match cfg.contact.particle_wall_truncation {
+                    membrane::Truncation::Hard => "hard: the force jumps by it",
+                    membrane::Truncation::ForceShifted => "force_shifted: subtracted, no jump",
+                };
+                rows.push(row(
+                    "particle–wall repulsion range",
+                    "d_pw",
+                    Some(d_pw),
+                    "m",
+                    Some(d_lu),
+                    Some(("d_pw/Δx", d_lu)),
+                    "assumption",
+                ));
+                rows.push(row(
+                    format!("particle–wall law at its cut-off, C (Δx/d_pw)^(5/2) ({truncation})"),
+                    "F(d_pw)",
+                    None,
+                    "",
+                    Some(cfg.contact.repulsion_strength * d_lu.powf(-2.5)),
+                    None,
+                    "derived",
+                ));
+            }
             rows.push(row(
                 "IB transfer kernel",
                 cfg.ibm.kernel.name(),

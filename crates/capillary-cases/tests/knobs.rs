@@ -288,3 +288,82 @@ fn the_former_particle_bending_key_is_refused_naming_the_new_one() {
         "the error should name the unknown key and the accepted one: {e}"
     );
 }
+
+#[test]
+fn particle_wall_truncation_reaches_the_contact_and_removes_the_jump_at_the_cut_off() {
+    use capillary_cases::coupling::contact::Contact;
+    use ibm_mls::{Pt2, Vec2};
+    // The seed's law |F| = C (Δx/d)^{5/2} (physics.md §6.1), evaluated here from the formula.
+    let law = |c: f64, d: f64| c * d.powf(-2.5);
+    let soft = soft_cfg();
+    assert_eq!(
+        soft.contact.particle_wall_truncation,
+        membrane::Truncation::ForceShifted,
+        "default since the seventh session (config.rs doc of `particle_wall_truncation`)"
+    );
+    let hard = cfg_from(
+        capillary_cases::DEFAULT_SCENE_TOML,
+        "[contact]\nparticle_wall_truncation = \"hard\"",
+    );
+    assert_eq!(
+        hard.contact.particle_wall_truncation,
+        membrane::Truncation::Hard
+    );
+    let (floor, d_c) = (0.45, 0.025); // the default scene's virtual wall and cut-off at N_H = 30 (lu)
+    let force_at = |cfg: &SceneConfig, d: f64| {
+        let mut c = Contact::new(&cfg.contact, 30.0, d_c, floor).unwrap();
+        let mut f = vec![Vec2::zeros()];
+        c.particle_wall(&[Pt2::new(50.0, floor + d)], &mut f)
+            .unwrap();
+        f[0]
+    };
+    let c = soft.contact.repulsion_strength;
+    let jump = law(c, d_c);
+    assert!(
+        (jump / soft.contact.repulsion_strength - 40f64.powf(2.5)).abs() < 1e-6,
+        "F(d_c) = C·40^(5/2) at d_c = Δx/40"
+    );
+    let inside = 0.999 * d_c;
+    let f_hard = force_at(&hard, inside);
+    let f_shift = force_at(&soft, inside);
+    assert!(
+        (f_hard.y - law(c, inside)).abs() < 1e-12 * jump && f_hard.x == 0.0,
+        "hard: the literal law just inside the cut-off: {} vs {}",
+        f_hard.y,
+        law(c, inside)
+    );
+    assert!(
+        (f_shift.y - (law(c, inside) - jump)).abs() < 1e-12 * jump,
+        "force-shifted: F(d) − F(d_c) = {} vs {}",
+        f_shift.y,
+        law(c, inside) - jump
+    );
+    assert!(
+        f_shift.y > 0.0 && f_shift.y < 3e-3 * jump,
+        "force-shifted is continuous at the cut-off (≈ 2.5·10⁻³ F(d_c) at 0.999 d_c): {} of {jump}",
+        f_shift.y
+    );
+    for cfg in [&soft, &hard] {
+        assert_eq!(
+            force_at(cfg, 1.001 * d_c),
+            Vec2::zeros(),
+            "no force beyond the cut-off"
+        );
+    }
+    // a misspelt value is refused naming the field
+    assert!(
+        !capillary_cases::DEFAULT_SCENE_TOML.contains("[contact]"),
+        "the default scene has no [contact] table to merge into"
+    );
+    let bad = format!(
+        "{}\n[contact]\nparticle_wall_truncation = \"shifted\"\n",
+        capillary_cases::DEFAULT_SCENE_TOML
+    );
+    let e = SceneConfig::from_toml_str(&bad, "<bad>")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("particle_wall_truncation") || e.contains("force_shifted"),
+        "the error should name the field or the accepted values: {e}"
+    );
+}

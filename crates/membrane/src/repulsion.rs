@@ -32,6 +32,7 @@ pub const MIN_CONTACT_DISTANCE: f64 = 1e-9;
 /// How the force is cut off at d_c.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Truncation {
     /// The literal law for d < d_c, zero beyond (force jumps by F(d_c) at the cut-off).
     #[default]

@@ -3,8 +3,9 @@
 //!
 //! Applied between the cell and the particle (both ways) and between the cell and both channel walls with the
 //! configured range; between the particle and the lower wall only below `contact.phys_particle_wall_range`
-//! (default λ/2, so a particle at rest 12.5 nm = y_cr,eq above the wall feels none: the bonds hold it)
-//! \[assumption\].
+//! (default λ/2, so a particle at rest 12.5 nm = y_cr,eq above the wall feels none: the bonds hold it), with
+//! the force shifted to vanish at that cut-off (`contact.particle_wall_truncation`, default
+//! [`Truncation::ForceShifted`]) \[assumption\].
 
 use crate::config::ContactConfig;
 use crate::error::CasesError;
@@ -55,6 +56,7 @@ impl Contact {
         params.validate().map_err(phys)?;
         let particle_wall = (particle_wall_range > 0.0).then_some(RepulsionParams {
             cutoff: particle_wall_range,
+            truncation: cfg.particle_wall_truncation,
             ..params
         });
         let walls = [
