@@ -309,7 +309,13 @@ fn particle_wall_truncation_reaches_the_contact_and_removes_the_jump_at_the_cut_
         hard.contact.particle_wall_truncation,
         membrane::Truncation::Hard
     );
-    let (floor, d_c) = (0.45, 0.025); // the default scene's virtual wall and cut-off at N_H = 30 (lu)
+    let conv = soft.validate().unwrap();
+    let d_c = conv.length_to_lattice(soft.contact.phys_particle_wall_range);
+    assert!(
+        (d_c - 0.025).abs() < 1e-12,
+        "6.25 nm at Δx = 250 nm (N_H = 30): {d_c}"
+    );
+    let floor = 0.45; // the default scene's virtual wall: lift 0.5Δx minus the 12.5 nm gap (lu)
     let force_at = |cfg: &SceneConfig, d: f64| {
         let mut c = Contact::new(&cfg.contact, 30.0, d_c, floor).unwrap();
         let mut f = vec![Vec2::zeros()];
@@ -319,9 +325,13 @@ fn particle_wall_truncation_reaches_the_contact_and_removes_the_jump_at_the_cut_
     };
     let c = soft.contact.repulsion_strength;
     let jump = law(c, d_c);
+    // the size the config doc states for the hard cut-off's jump: ≈ 1.9 k_s, k_s = ν_lu u_max,lu/Ca (physics.md
+    // §2.1), measured on the force the contact applies just inside the cut-off
+    let k_s = conv.nu() * conv.u_max() / soft.particle.as_ref().unwrap().ca;
+    let ratio = force_at(&hard, d_c * (1.0 - 1e-9)).y / k_s;
     assert!(
-        (jump / soft.contact.repulsion_strength - 40f64.powf(2.5)).abs() < 1e-6,
-        "F(d_c) = C·40^(5/2) at d_c = Δx/40"
+        (ratio - 1.93).abs() < 0.01,
+        "hard cut-off jump F(d_c)/k_s = {ratio}, config.rs states ≈ 1.9 (0.089 lu against k_s = 0.046 lu)"
     );
     let inside = 0.999 * d_c;
     let f_hard = force_at(&hard, inside);
