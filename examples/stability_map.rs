@@ -307,7 +307,8 @@ fn sigma_scene(re: f64) -> SceneConfig {
     cfg.lattice.mach_limit = 0.3;
     cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Rigid;
     // the rigid particle's spacing of the registered rigid scenes and of `tests/stability.rs` (particle_alone's
-    // 1Δx is its soft particle's; at 1Δx the rigid particle reaches the wall by step 139)
+    // 1Δx is its soft particle's; with the hard particle–wall cut-off before the seventh session, the rigid
+    // particle reached the wall by step 139 at 1Δx)
     cfg.particle.as_mut().unwrap().marker_spacing = 0.5;
     if cfg.adhesion.is_none() {
         cfg.adhesion = Some(Default::default());

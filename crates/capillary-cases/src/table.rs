@@ -891,7 +891,10 @@ impl ParameterTable {
                     "F(d_pw)",
                     None,
                     "",
-                    Some(cfg.contact.repulsion_strength * d_lu.powf(-2.5)),
+                    Some(
+                        crate::coupling::contact::particle_wall_params(&cfg.contact, d_lu)
+                            .untruncated_force(d_lu),
+                    ),
                     None,
                     "derived",
                 ));

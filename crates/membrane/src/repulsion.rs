@@ -88,6 +88,12 @@ impl RepulsionParams {
         (2.0 / 3.0) * self.strength * self.dx.sqrt() * d.powf(-1.5)
     }
 
+    /// The law without its cut-off, C √(Δx/d⁵) at distance `d`: the jump of a [`Truncation::Hard`] cut-off at
+    /// d = d_c, and the shift that [`Truncation::ForceShifted`] subtracts.
+    pub fn untruncated_force(&self, d: f64) -> f64 {
+        self.raw_force(d)
+    }
+
     /// Magnitude of the repulsive force at distance `d` (zero for d ≥ d_c).
     pub fn force_magnitude(&self, d: f64) -> f64 {
         if d >= self.cutoff {

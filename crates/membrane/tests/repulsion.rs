@@ -180,3 +180,33 @@ fn search_reuses_scratch_and_handles_sparse_and_distant_bodies() {
         "sparse body handled with a capped grid"
     );
 }
+
+#[test]
+fn untruncated_force_is_the_law_beyond_the_cut_off_and_the_shift_of_the_shifted_one() {
+    // C √(Δx/d⁵) (physics.md §6.1), evaluated from the formula; d_c = Δx/40 as the particle–wall contact at N_H = 30.
+    let c = SEED_REPULSION_STRENGTH;
+    let p = RepulsionParams {
+        cutoff: 0.025,
+        truncation: Truncation::ForceShifted,
+        ..RepulsionParams::default()
+    };
+    for d in [0.01_f64, 0.025, 0.1, 2.0] {
+        let law = c * (1.0 / d.powi(5)).sqrt();
+        assert!(
+            (p.untruncated_force(d) - law).abs() <= 1e-14 * law,
+            "d = {d}: {} vs the law {law}",
+            p.untruncated_force(d)
+        );
+    }
+    // at the cut-off it is the hard truncation's jump (C·40^(5/2) = 0.0894) and the shifted force's offset
+    let d = 0.02;
+    let hard = RepulsionParams {
+        truncation: Truncation::Hard,
+        ..p
+    };
+    assert!(
+        (hard.force_magnitude(d) - p.force_magnitude(d) - p.untruncated_force(0.025)).abs() < 1e-15,
+        "hard − shifted = F(d_c)"
+    );
+    assert!((p.untruncated_force(0.025) - 0.0894).abs() < 1e-4);
+}

@@ -47,18 +47,10 @@ impl Contact {
         particle_wall_range: f64,
         particle_wall_y: f64,
     ) -> Result<Self, CasesError> {
-        let params = RepulsionParams {
-            strength: cfg.repulsion_strength.max(f64::MIN_POSITIVE),
-            dx: 1.0,
-            cutoff: cfg.repulsion_range,
-            truncation: Truncation::Hard,
-        };
+        let params = body_params(cfg);
         params.validate().map_err(phys)?;
-        let particle_wall = (particle_wall_range > 0.0).then_some(RepulsionParams {
-            cutoff: particle_wall_range,
-            truncation: cfg.particle_wall_truncation,
-            ..params
-        });
+        let particle_wall =
+            (particle_wall_range > 0.0).then(|| particle_wall_params(cfg, particle_wall_range));
         let walls = [
             Wall::new(Pt2::new(0.0, 0.0), Vec2::new(0.0, 1.0)).map_err(phys)?,
             Wall::new(Pt2::new(0.0, h), Vec2::new(0.0, -1.0)).map_err(phys)?,
@@ -110,5 +102,26 @@ impl Contact {
             accumulate_wall_repulsion(x, f, w, &self.params).map_err(phys)?;
         }
         Ok(())
+    }
+}
+
+/// The repulsion between bodies and between the cell and the walls: the seed's law up to `contact.repulsion_range`,
+/// cut off hard (lattice units).
+fn body_params(cfg: &ContactConfig) -> RepulsionParams {
+    RepulsionParams {
+        strength: cfg.repulsion_strength.max(f64::MIN_POSITIVE),
+        dx: 1.0,
+        cutoff: cfg.repulsion_range,
+        truncation: Truncation::Hard,
+    }
+}
+
+/// The particle–wall repulsion: the same law up to `range` \[lu\] with `contact.particle_wall_truncation` (the
+/// parameters [`Contact::new`] uses; the parameter table evaluates its cut-off from them).
+pub fn particle_wall_params(cfg: &ContactConfig, range: f64) -> RepulsionParams {
+    RepulsionParams {
+        cutoff: range,
+        truncation: cfg.particle_wall_truncation,
+        ..body_params(cfg)
     }
 }
