@@ -333,10 +333,14 @@ fn weak_bonds_on_a_coarse_grid_are_stopped_at_the_wall_not_garbage() {
     // The seed's σ̃ = 1 at N_H = 12 with the exponential MLS weight (the default until the fifth session) and the
     // particle–wall repulsion cut off hard (the default until the seventh session; its jump at the 6.25 nm
     // cut-off is C·100^(5/2) = 0.88 lu at N_H = 12): the rigid particle sinks into the wall; the wall contact
-    // stops it with a typed error naming the vertex and its signed distance (measured at step 193).
+    // stops it with a typed error naming the vertex and its signed distance (measured at step 193). Both
+    // repulsion laws are pinned with `contact.rigid_particle_wall = "repulsion"` (the default until the eighth
+    // session); the default constraint is checked last.
     let mut cfg = particle(0.1, 1.0);
     cfg.ibm.kernel = capillary::capillary_cases::config::KernelKind::MlsExponential;
     cfg.contact.particle_wall_truncation = capillary::membrane::Truncation::Hard;
+    cfg.contact.rigid_particle_wall =
+        capillary::capillary_cases::config::RigidWallContact::Repulsion;
     let o = scene_outcome(&cfg, SCENE_STEPS, 100);
     assert_stopped(
         &o,
@@ -349,6 +353,15 @@ fn weak_bonds_on_a_coarse_grid_are_stopped_at_the_wall_not_garbage() {
     assert_stable(
         &scene_outcome(&cfg, SCENE_STEPS, 100),
         "σ̃ = 1, Re = 0.1, N_H = 12, mls_exponential, force-shifted contact",
+    );
+    // the non-penetration constraint (default for rigid particles since the eighth session) holds the particle
+    // even with the hard-cut-off law configured, since the constrained rigid particle feels no repulsion
+    cfg.contact.particle_wall_truncation = capillary::membrane::Truncation::Hard;
+    cfg.contact.rigid_particle_wall =
+        capillary::capillary_cases::config::RigidWallContact::Constraint;
+    assert_stable(
+        &scene_outcome(&cfg, SCENE_STEPS, 100),
+        "σ̃ = 1, Re = 0.1, N_H = 12, mls_exponential, rigid-wall constraint",
     );
     // with the default cubic-spline weight the same particle stays out of the wall for the whole run (measured;
     // docs/stability.md, gap 4)

@@ -719,6 +719,25 @@ pub struct ContactConfig {
     /// The body–body and body–wall contacts of the cell keep the seed's literal law (`hard`; their jump at
     /// `repulsion_range` = 1.5Δx is 3.2·10⁻⁶ lu) \[assumption\].
     pub particle_wall_truncation: membrane::Truncation,
+    /// How a free rigid particle meets the lower wall: `constraint` (default) keeps its outline at least
+    /// `phys_particle_wall_range` above the wall as a frictionless, inelastic contact
+    /// (`rigid_body::RigidBody2::constrain_to_half_space`, applied after each rigid step); `repulsion` applies the
+    /// particle–wall repulsion above instead (the default until the eighth session). Soft particles always use the
+    /// repulsion. Why: the repulsion's stiffness `5F/(2d)` grows as `d^{-7/2}`; integrated explicitly with the
+    /// particle's mass it is unstable once the base is pressed a few nanometres into its range, and a rigid
+    /// particle pulled down by anchored bonds (`adhesion.bond_geometry = "anchored"`) oscillates through it into the
+    /// wall (crate README, "Rigid particles on the wall") \[assumption\].
+    pub rigid_particle_wall: RigidWallContact,
+}
+
+/// How a free rigid particle meets the lower wall ([`ContactConfig::rigid_particle_wall`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RigidWallContact {
+    /// Non-penetration constraint at the particle–wall range (no stiffness to resolve).
+    Constraint,
+    /// The particle–wall repulsion force, integrated with the body's loads.
+    Repulsion,
 }
 
 impl Default for ContactConfig {
@@ -728,6 +747,7 @@ impl Default for ContactConfig {
             repulsion_strength: 1e-4 / (8.0 * std::f64::consts::SQRT_2),
             phys_particle_wall_range: 6.25e-9,
             particle_wall_truncation: membrane::Truncation::ForceShifted,
+            rigid_particle_wall: RigidWallContact::Constraint,
         }
     }
 }

@@ -535,7 +535,9 @@ impl Scene {
                     let (x, f) = m.membrane.contact_view();
                     contact.particle_wall(x, f).map_err(in_body("particle"))?;
                 }
-                Some(Particle::Rigid(b, _)) if b.kind() != BodyKind::Fixed => {
+                Some(Particle::Rigid(b, _))
+                    if b.kind() != BodyKind::Fixed && contact.rigid_wall_repulsion() =>
+                {
                     let mut buf = std::mem::take(&mut contact.rigid_forces);
                     buf.clear();
                     buf.resize(b.vertex_positions().len(), Vec2::zeros());
@@ -634,6 +636,9 @@ impl Scene {
                 },
                 Some(Particle::Rigid(b, _)) => {
                     b.integrate(1.0).map_err(|e| phys("rigid step", e))?;
+                    if let Some(contact) = &self.contact {
+                        contact.constrain_rigid(b).map_err(in_body("particle"))?;
+                    }
                 }
                 None => {}
             }

@@ -873,12 +873,16 @@ impl ParameterTable {
             {
                 let d_pw = cfg.contact.phys_particle_wall_range;
                 let d_lu = conv.length_to_lattice(d_pw);
-                let truncation = match cfg.contact.particle_wall_truncation {
-                    membrane::Truncation::Hard => "hard: the force jumps by it",
-                    membrane::Truncation::ForceShifted => "force_shifted: subtracted, no jump",
-                };
+                // a free rigid particle meets the wall as a constraint (default) or through the repulsion law
+                let constrained = p.mechanics == ParticleMechanics::Rigid
+                    && cfg.contact.rigid_particle_wall
+                        == crate::config::RigidWallContact::Constraint;
                 rows.push(row(
-                    "particle–wall repulsion range",
+                    if constrained {
+                        "particle–wall contact: outline held at this gap (constraint, no force law)"
+                    } else {
+                        "particle–wall repulsion range"
+                    },
                     "d_pw",
                     Some(d_pw),
                     "m",
@@ -886,18 +890,26 @@ impl ParameterTable {
                     Some(("d_pw/Δx", d_lu)),
                     "assumption",
                 ));
-                rows.push(row(
-                    format!("particle–wall law at its cut-off, C (Δx/d_pw)^(5/2) ({truncation})"),
-                    "F(d_pw)",
-                    None,
-                    "",
-                    Some(
-                        crate::coupling::contact::particle_wall_params(&cfg.contact, d_lu)
-                            .untruncated_force(d_lu),
-                    ),
-                    None,
-                    "derived",
-                ));
+                if !constrained {
+                    let truncation = match cfg.contact.particle_wall_truncation {
+                        membrane::Truncation::Hard => "hard: the force jumps by it",
+                        membrane::Truncation::ForceShifted => "force_shifted: subtracted, no jump",
+                    };
+                    rows.push(row(
+                        format!(
+                            "particle–wall law at its cut-off, C (Δx/d_pw)^(5/2) ({truncation})"
+                        ),
+                        "F(d_pw)",
+                        None,
+                        "",
+                        Some(
+                            crate::coupling::contact::particle_wall_params(&cfg.contact, d_lu)
+                                .untruncated_force(d_lu),
+                        ),
+                        None,
+                        "derived",
+                    ));
+                }
             }
             rows.push(row(
                 "IB transfer kernel",

@@ -377,3 +377,70 @@ fn particle_wall_truncation_reaches_the_contact_and_removes_the_jump_at_the_cut_
         "the error should name the field or the accepted values: {e}"
     );
 }
+
+#[test]
+fn rigid_particle_wall_constraint_holds_an_anchored_particle_that_the_repulsion_lets_into_the_wall()
+{
+    use capillary_cases::config::RigidWallContact;
+    assert_eq!(
+        cfg("").contact.rigid_particle_wall,
+        RigidWallContact::Constraint,
+        "default since the eighth session (config.rs doc of `rigid_particle_wall`)"
+    );
+    // The circular cell over the rigid h/b = 0.25 particle with anchored bonds (Hammer & Apte), N_H = 30: the
+    // passing cell presses the particle towards the wall. Measured: with the repulsion (stiffness 5F/(2d), far
+    // beyond the explicit bound k Δt²/m < 4 inside its 0.025Δx range) the base goes through the wall at
+    // t·u_max/H = 1.08; with the constraint the run continues to t* = 5 (δp max 0.0253, N_L 1).
+    let t_end = 1.2;
+    let run = |mode: &str| {
+        let c = cfg(&format!(
+            "[adhesion]\nbond_geometry = \"anchored\"\n[contact]\nrigid_particle_wall = \"{mode}\"\n\
+             [run]\nt_end = {t_end}"
+        ));
+        let d_c = c
+            .validate()
+            .unwrap()
+            .length_to_lattice(c.contact.phys_particle_wall_range);
+        let mut s = Scene::build(&c, &BuildOptions::default()).unwrap();
+        let (mut lowest, mut pressed) = (f64::INFINITY, 0usize);
+        while s.t_star() < t_end {
+            if let Err(e) = s.step() {
+                return (Err(e.to_string()), lowest, pressed, d_c);
+            }
+            let Some(Particle::Rigid(b, _)) = &s.particle else {
+                panic!("a rigid particle")
+            };
+            let y = b
+                .vertex_positions()
+                .iter()
+                .map(|p| p.y)
+                .fold(f64::INFINITY, f64::min);
+            lowest = lowest.min(y);
+            if y < d_c + 1e-9 {
+                pressed += 1;
+            }
+        }
+        (Ok(s.t_star()), lowest, pressed, d_c)
+    };
+    let (rep, rep_lowest, _, d_c) = run("repulsion");
+    let e = rep.expect_err(
+        "with the repulsion the anchored particle is pulled into the wall before t* = 1.2",
+    );
+    assert!(
+        e.contains("contact") && e.contains("wall"),
+        "a typed contact error naming the wall: {e} (lowest vertex {rep_lowest})"
+    );
+    let (con, lowest, pressed, _) = run("constraint");
+    assert!(
+        con.is_ok(),
+        "with the constraint the run reaches t* = {t_end}: {con:?}"
+    );
+    assert!(
+        lowest >= d_c - 1e-9,
+        "the constraint keeps the outline at the particle–wall range {d_c} lu: lowest vertex {lowest}"
+    );
+    assert!(
+        pressed > 0,
+        "the constraint was engaged (the cell presses the particle onto the range): {pressed} steps"
+    );
+}

@@ -703,6 +703,16 @@ fn sum_loads(what: &'static str, at: &[Pt2], c: Pt2, forces: &[Vec2]) -> Result<
     Ok((f, m))
 }
 
+/// What [`RigidBody2::constrain_to_half_space`] did on a step where the body reached the plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct HalfSpaceContact {
+    /// Distance the body was translated along the plane normal, `g_min − min_v (x_v − p)·n` (> 0) \[length\].
+    pub depth: f64,
+    /// Approaching normal speed of the centroid that was removed, `max(0, −v·n)` (≥ 0) \[length/time\].
+    pub removed_normal_speed: f64,
+}
+
 /// Integration.
 impl RigidBody2 {
     /// Advances the body by `dt` under the accumulated loads, updates the markers, and **clears the loads**.
@@ -786,5 +796,88 @@ impl RigidBody2 {
         };
         self.last = Some(report);
         Ok(report)
+    }
+
+    /// Keeps the body in the half-space `(x − p)·n ≥ g_min`: a frictionless, perfectly inelastic contact with a
+    /// plane through `point` with unit `normal`, enforced as a constraint after [`Self::integrate`].
+    ///
+    /// If the lowest outline vertex is closer than `min_gap` to the plane (or behind it), the body is translated
+    /// along `n` by the deficit `δ = g_min − min_v (x_v − p)·n`; the previous position of the integrator history is
+    /// translated with it and loses its approaching normal displacement (BDF2 reads `q_n − q_{n−1}` as a
+    /// velocity), and the approaching normal component of the centroid velocity, `min(0, v·n)`, is removed from the
+    /// current and the previous velocity (no bounce, no creep into the plane). The tangential velocity, the angle and the angular velocity are kept. Only [`BodyKind::Free`]
+    /// bodies are moved; fixed and prescribed bodies follow their own kinematics and return `None`.
+    ///
+    /// Why a constraint and not a repulsive force: a stiff contact force integrated explicitly is stable only
+    /// while `k Δt²/m < 4`; the seed's repulsion `C (Δx/d)^{5/2}` (physics.md §6.1) has a stiffness
+    /// `5F/(2d)` that exceeds that bound for a 2 µm particle a few nanometres from the wall, so the body
+    /// oscillates into the wall instead of resting on it. The constraint has no stiffness to resolve. The
+    /// translation is along the normal only, so a body touching with one corner is lifted rather than tilted
+    /// (its torque still tilts it on the next step): a simplification for bodies resting on a flat base.
+    ///
+    /// Returns `None` when the body is clear of `min_gap` (state untouched, bitwise).
+    ///
+    /// # Errors
+    /// [`RigidBodyError::InvalidParameter`] for a non-finite `point`, a `normal` whose length differs from 1 by
+    /// more than 10⁻⁹, or a negative or non-finite `min_gap` (body unchanged).
+    pub fn constrain_to_half_space(
+        &mut self,
+        point: Pt2,
+        normal: Vec2,
+        min_gap: f64,
+    ) -> Result<Option<HalfSpaceContact>> {
+        finite("point.x", point.x)?;
+        finite("point.y", point.y)?;
+        let len = normal.norm();
+        if len.is_nan() || (len - 1.0).abs() > 1e-9 {
+            return Err(RigidBodyError::InvalidParameter {
+                name: "normal",
+                value: len,
+                limit: "a unit vector (|n| = 1 within 1e-9)",
+            });
+        }
+        if !(min_gap.is_finite() && min_gap >= 0.0) {
+            return Err(RigidBodyError::InvalidParameter {
+                name: "min_gap",
+                value: min_gap,
+                limit: "finite and >= 0",
+            });
+        }
+        if self.kind != BodyKind::Free {
+            return Ok(None);
+        }
+        let lowest = self
+            .markers
+            .vertex_positions()
+            .iter()
+            .map(|v| (v - point).dot(&normal))
+            .fold(f64::INFINITY, f64::min);
+        if lowest >= min_gap {
+            return Ok(None);
+        }
+        let depth = min_gap - lowest;
+        let shift = normal * depth;
+        self.centroid += shift;
+        // The history moves with the body, and its approaching normal displacement is removed too: BDF2 reads
+        // `q_n − q_{n−1}` as the velocity of the last step, so keeping it would carry the body on into the plane.
+        let mut prev_q = Pt2::new(self.history.q_prev[0], self.history.q_prev[1]) + shift;
+        let approach = (self.centroid - prev_q).dot(&normal);
+        if approach < 0.0 {
+            prev_q += normal * approach;
+        }
+        self.history.q_prev[0] = prev_q.x;
+        self.history.q_prev[1] = prev_q.y;
+        let vn = self.velocity.dot(&normal);
+        let removed = (-vn).max(0.0);
+        self.velocity += normal * removed;
+        let prev = Vec2::new(self.history.v_prev[0], self.history.v_prev[1]);
+        let prev_removed = (-prev.dot(&normal)).max(0.0);
+        self.history.v_prev[0] += normal.x * prev_removed;
+        self.history.v_prev[1] += normal.y * prev_removed;
+        self.update_markers();
+        Ok(Some(HalfSpaceContact {
+            depth,
+            removed_normal_speed: removed,
+        }))
     }
 }

@@ -13,7 +13,8 @@
 //! * [`markers`] — [`BodyMarkers`]: vertices and element-midpoint markers fixed in the body frame, element
 //!   lengths (weights), outward normals; their world positions and velocities `v + ω × r`, updated in place.
 //! * [`body`] — [`RigidBody2`] with [`BodyKind`] (free, fixed, prescribed [`Trajectory`]), pose, velocities, load
-//!   accumulators (force and torque about the centroid) and the integrator history; [`RigidBody2Builder`].
+//!   accumulators (force and torque about the centroid) and the integrator history; [`RigidBody2Builder`];
+//!   the half-space contact constraint and its [`HalfSpaceContact`] report.
 //! * [`integrator`] — [`Integrator`] (BDF2 of the seed, symplectic Euler for comparison), the load time level
 //!   [`LoadExtrapolation`], the internal-fluid treatment [`InternalFluid`] and [`InternalMomentumRate`].
 //! * [`error`] — [`RigidBodyError`]: non-positive mass or inertia, degenerate shape, non-finite loads, bad
@@ -28,7 +29,10 @@
 //!    step is a BDF1 start-up, see [`integrator`]); a fixed body does not move; a prescribed body follows its
 //!    trajectory. Then the markers are updated and **the load accumulators are cleared** (the loads just consumed
 //!    stay readable in [`RigidBody2::last_report`]). On error nothing changes.
-//! 3. Read [`RigidBody2::marker_positions`], [`RigidBody2::marker_weights`] and
+//! 3. Optionally, [`RigidBody2::constrain_to_half_space`]`(p, n, g_min)`: a frictionless, inelastic plane contact
+//!    enforced as a constraint (the body is translated out to the gap `g_min`, the approaching normal velocity and
+//!    its integrator history are removed); for contacts too stiff to integrate as forces.
+//! 4. Read [`RigidBody2::marker_positions`], [`RigidBody2::marker_weights`] and
 //!    [`RigidBody2::marker_velocities`] (the desired velocity `U^d = v + ω × r` of direct forcing) for the next
 //!    IBM pass.
 //!
@@ -91,7 +95,7 @@ pub mod integrator;
 pub mod markers;
 pub mod shape;
 
-pub use body::{BodyKind, RigidBody2, RigidBody2Builder, StepReport, Trajectory};
+pub use body::{BodyKind, HalfSpaceContact, RigidBody2, RigidBody2Builder, StepReport, Trajectory};
 pub use error::{Result, RigidBodyError};
 pub use integrator::{
     History, Integrator, InternalFluid, InternalMomentumRate, LoadExtrapolation, StepScheme,

@@ -7,7 +7,7 @@
 //! the force shifted to vanish at that cut-off (`contact.particle_wall_truncation`, default
 //! [`Truncation::ForceShifted`]) \[assumption\].
 
-use crate::config::ContactConfig;
+use crate::config::{ContactConfig, RigidWallContact};
 use crate::error::CasesError;
 use ibm_mls::{Pt2, Vec2};
 use membrane::{
@@ -30,6 +30,8 @@ pub struct Contact {
     scratch: RepulsionScratch,
     walls: [Wall; 2],
     particle_floor: Wall,
+    particle_wall_range: f64,
+    rigid_wall: RigidWallContact,
     /// Buffer for the forces on a rigid body's vertices.
     pub rigid_forces: Vec<Vec2>,
 }
@@ -63,6 +65,8 @@ impl Contact {
             scratch: RepulsionScratch::new(),
             walls,
             particle_floor,
+            particle_wall_range,
+            rigid_wall: cfg.rigid_particle_wall,
             rigid_forces: Vec::new(),
         })
     }
@@ -91,6 +95,33 @@ impl Contact {
             accumulate_wall_repulsion(x, f, &self.particle_floor, p).map_err(phys)?;
         }
         Ok(())
+    }
+
+    /// Whether a free rigid particle feels the particle–wall repulsion ([`RigidWallContact::Repulsion`]) rather
+    /// than the constraint of [`Self::constrain_rigid`].
+    pub fn rigid_wall_repulsion(&self) -> bool {
+        self.rigid_wall == RigidWallContact::Repulsion
+    }
+
+    /// With [`RigidWallContact::Constraint`], keeps a free rigid particle's outline at least the particle–wall
+    /// range above the floor (`rigid_body::RigidBody2::constrain_to_half_space`); `None` when it is clear of it, or
+    /// with the repulsion, or when the range is 0.
+    ///
+    /// # Errors
+    /// [`CasesError::Physics`].
+    pub fn constrain_rigid(
+        &self,
+        body: &mut rigid_body::RigidBody2,
+    ) -> Result<Option<rigid_body::HalfSpaceContact>, CasesError> {
+        if self.rigid_wall != RigidWallContact::Constraint || self.particle_wall_range <= 0.0 {
+            return Ok(None);
+        }
+        body.constrain_to_half_space(
+            self.particle_floor.point(),
+            self.particle_floor.normal(),
+            self.particle_wall_range,
+        )
+        .map_err(phys)
     }
 
     /// Adds wall repulsion from both channel walls.
