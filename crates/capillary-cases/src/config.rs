@@ -683,6 +683,13 @@ pub struct IbmConfig {
     /// the membrane integrator's sub-steps (`membrane::IntegratorParams::substeps`, raised automatically
     /// if its stability number needs more). Cost: `s` interpolations per vertex per step.
     pub structure_substeps: usize,
+    /// Explicit coupling: where the vertex velocity is taken from the fluid. `adjoint` (default): interpolated at
+    /// the element midpoints, where the forces are spread, and averaged to the vertices, the transpose of the
+    /// force transfer (energy-consistent; the zigzag vertex mode, which the midpoint forces cannot see, is not
+    /// driven); `vertex`: interpolated at the vertices (the default until the eighth session; drives the zigzag
+    /// mode until a soft particle's chain crosses itself). Same cost. See
+    /// [`crate::coupling::membrane::MembraneVelocity`].
+    pub membrane_velocity: crate::coupling::membrane::MembraneVelocity,
 }
 
 impl Default for IbmConfig {
@@ -695,6 +702,7 @@ impl Default for IbmConfig {
             probe_distance: 1.2,
             membrane_coupling: crate::coupling::membrane::MembraneCoupling::ExplicitForce,
             structure_substeps: 1,
+            membrane_velocity: crate::coupling::membrane::MembraneVelocity::Adjoint,
         }
     }
 }

@@ -612,8 +612,13 @@ impl Scene {
             if let Some(c) = &mut self.cell {
                 match c.coupling {
                     MembraneCoupling::ExplicitForce => {
-                        c.advect(&self.kernel, &grid, self.config.ibm.structure_substeps)
-                            .map_err(in_body("cell"))?;
+                        c.advect(
+                            &self.kernel,
+                            &grid,
+                            self.config.ibm.structure_substeps,
+                            self.config.ibm.membrane_velocity,
+                        )
+                        .map_err(in_body("cell"))?;
                     }
                     MembraneCoupling::SeedDirectForcing => {
                         report.cell_substeps = c
@@ -626,8 +631,13 @@ impl Scene {
             match &mut self.particle {
                 Some(Particle::Soft(m)) => match m.coupling {
                     MembraneCoupling::ExplicitForce => {
-                        m.advect(&self.kernel, &grid, self.config.ibm.structure_substeps)
-                            .map_err(in_body("particle"))?;
+                        m.advect(
+                            &self.kernel,
+                            &grid,
+                            self.config.ibm.structure_substeps,
+                            self.config.ibm.membrane_velocity,
+                        )
+                        .map_err(in_body("particle"))?;
                     }
                     MembraneCoupling::SeedDirectForcing => {
                         m.advance(&self.kernel, &grid)

@@ -1,7 +1,8 @@
 //! The biconcave cell alone (physics.md §1.1, §8) runs without self-intersection at N_H = 30 with its shape
 //! defaults (1Δx markers, exact bending 0.01 about the biconcave reference, `CellShape::default_marker_spacing`,
-//! `CellShape::default_bending`), and the 0.5Δx markers of the circular cell make it self-intersect (the failure
-//! those defaults cure, crate README "Known limitations").
+//! `CellShape::default_bending`), and the 0.5Δx markers of the circular cell make it self-intersect when the vertex
+//! velocity is sampled at the vertices (the failure those defaults were chosen against; the adjoint velocity, the
+//! default since the eighth session, cures it too; crate README "Known limitations").
 
 use capillary_cases::config::{BendingLaw, CellShape, SceneConfig};
 use capillary_cases::scene::{BuildOptions, Scene};
@@ -90,23 +91,35 @@ fn biconcave_cell_alone_runs_20000_steps_intact_with_its_area() {
 }
 
 #[test]
-fn biconcave_cell_at_half_lattice_spacing_self_intersects_without_the_cure() {
-    // the configuration before the shape defaults: 0.5Δx markers, no bending (measured: edges cross at step 69 888,
-    // t·u_max/H = 1.29, with the default cubic-spline kernel; at step 3 833 with the exponential MLS weight). Bending
-    // does not cure it (crate README), so this pins why the default spacing is 1Δx. ≈ 15 s.
+fn biconcave_cell_at_half_lattice_spacing_self_intersects_with_vertex_sampled_velocity_only() {
+    // the configuration before the shape defaults: 0.5Δx markers, no bending. With the vertex velocity sampled at
+    // the vertices (`ibm.membrane_velocity = "vertex"`, the default until the eighth session) the edges cross at
+    // step 69 888 (t·u_max/H = 1.29) with the cubic-spline kernel, at step 3 833 with the exponential MLS weight:
+    // the growing mode is the zigzag of the vertices (adjacent edges strained in opposite senses), which the
+    // midpoint forces cannot see. With the adjoint velocity (default) the zigzag is not driven and the same cell
+    // runs. ≈ 30 s.
     let mut text = BICONCAVE_ALONE.to_string();
     text.push_str("marker_spacing = 0.5\nbending_ratio = 0.0\n");
-    let cfg = SceneConfig::from_toml_str(&text, "<test>").unwrap();
-    match run(&cfg, 80_000) {
+    let adjoint = SceneConfig::from_toml_str(&text, "<test>").unwrap();
+    text.push_str("[ibm]\nmembrane_velocity = \"vertex\"\n");
+    let vertex = SceneConfig::from_toml_str(&text, "<test>").unwrap();
+    match run(&vertex, 80_000) {
         Ok(worst) => panic!(
-            "the 0.5Δx biconcave cell ran 80 000 steps intact (max |A/A0 - 1| = {worst:e}): the instability the \
-             shape defaults work around is gone, revisit CellShape::default_marker_spacing"
+            "the 0.5Δx biconcave cell with vertex-sampled velocity ran 80 000 steps intact (max |A/A0 - 1| = \
+             {worst:e}): the zigzag instability is gone, revisit MembraneVelocity"
         ),
         Err((k, e)) => assert!(
             e.contains("self-intersect"),
             "0.5Δx biconcave failure at step {k} should be a self-intersection, got: {e}"
         ),
     }
+    let worst = run(&adjoint, 80_000).unwrap_or_else(|(k, e)| {
+        panic!("the 0.5Δx biconcave cell with the adjoint velocity failed at step {k}: {e}")
+    });
+    assert!(
+        worst < 1e-4,
+        "0.5Δx biconcave cell, adjoint velocity: area drift {worst:e} >= 1e-4 over 80 000 steps"
+    );
 }
 
 #[test]
@@ -140,12 +153,14 @@ fn study_sweep_cells_take_their_shape_defaults() {
 fn a_run_that_fails_says_when_and_which_body_and_leaves_its_time_series() {
     // the 0.5Δx biconcave cell of the test above, through `run_case`: the error names the step, the simulated
     // time and the body, and the run directory keeps what was computed up to the failure. With the exponential
-    // MLS weight it fails within 4 000 steps (with the default kernel at step 69 888), which keeps this test short.
+    // MLS weight and the vertex-sampled velocity it fails within 4 000 steps (with the default kernel at step
+    // 69 888), which keeps this test short.
     use capillary_cases::error::CasesError;
     use capillary_cases::run::{RunOptions, run_case};
     let mut text = BICONCAVE_ALONE.to_string();
     text.push_str(
-        "marker_spacing = 0.5\nbending_ratio = 0.0\n[output]\nvtk = false\n[ibm]\nkernel = \"mls_exponential\"\n",
+        "marker_spacing = 0.5\nbending_ratio = 0.0\n[output]\nvtk = false\n[ibm]\nkernel = \"mls_exponential\"\n\
+         membrane_velocity = \"vertex\"\n",
     );
     let cfg = SceneConfig::from_toml_str(&text, "<test>").unwrap();
     let dir = std::env::temp_dir().join(format!("capillary-fail-{}", std::process::id()));

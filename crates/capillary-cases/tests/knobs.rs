@@ -390,7 +390,7 @@ fn rigid_particle_wall_constraint_holds_an_anchored_particle_that_the_repulsion_
     // The circular cell over the rigid h/b = 0.25 particle with anchored bonds (Hammer & Apte), N_H = 30: the
     // passing cell presses the particle towards the wall. Measured: with the repulsion (stiffness 5F/(2d), far
     // beyond the explicit bound k Δt²/m < 4 inside its 0.025Δx range) the base goes through the wall at
-    // t·u_max/H = 1.08; with the constraint the run continues to t* = 5 (δp max 0.0253, N_L 1).
+    // t·u_max/H = 1.089 (a marker at y = −0.013); with the constraint the run continues to t* = 5 (N_L 1).
     let t_end = 1.2;
     let run = |mode: &str| {
         let c = cfg(&format!(
@@ -427,8 +427,13 @@ fn rigid_particle_wall_constraint_holds_an_anchored_particle_that_the_repulsion_
         "with the repulsion the anchored particle is pulled into the wall before t* = 1.2",
     );
     assert!(
-        e.contains("contact") && e.contains("wall"),
-        "a typed contact error naming the wall: {e} (lowest vertex {rep_lowest})"
+        (e.contains("contact") && e.contains("from the wall")) || e.contains("outside the domain"),
+        "a typed stop at the wall (the contact's signed distance, or a marker the IBM finds outside the domain, \
+         measured at t* 1.089 at y = −0.013): {e} (lowest vertex {rep_lowest})"
+    );
+    assert!(
+        rep_lowest < d_c,
+        "before the stop the particle was inside the repulsion range {d_c}: lowest vertex {rep_lowest}"
     );
     let (con, lowest, pressed, _) = run("constraint");
     assert!(

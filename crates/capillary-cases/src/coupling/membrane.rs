@@ -29,6 +29,30 @@ pub enum MembraneCoupling {
     SeedDirectForcing,
 }
 
+/// Where the explicit coupling samples the fluid velocity that moves the vertices.
+///
+/// The forces reach the fluid at the element midpoints (the markers): `f_l ds_l = ½(F_l + F_{l+1})`. That map
+/// annihilates the alternating ("zigzag", π) mode of the vertex forces, `F_v = (−1)^v a`, so the fluid never
+/// feels, and never restores, a zigzag displacement of the vertices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MembraneVelocity {
+    /// The adjoint of the force transfer (default since the eighth session): the velocity is interpolated at the
+    /// markers and averaged to the vertices, `ẋ_v = ½(u(X_{v−1}) + u(X_v))`. Then the power the markers put into
+    /// the fluid equals the power of the vertex forces, `Σ_l f_l ds_l · u(X_l) = Σ_v F_v · ẋ_v`, exactly (the
+    /// transfer is energy-consistent, as in Peskin's formulation, Acta Numerica 11:479, 2002), and the zigzag mode
+    /// of the vertex velocities vanishes identically for an even vertex count: a mode the fluid cannot restore is
+    /// no longer driven either.
+    #[default]
+    Adjoint,
+    /// The velocity interpolated at the vertices themselves (the default until the eighth session). Not the
+    /// adjoint of the force transfer: differences of the interpolated velocity between neighbouring vertices
+    /// drive the zigzag mode, which the midpoint forces cannot see; on a soft particle (1Δx markers) it grows as
+    /// alternating edge strains (rms 0.4 % at t·u_max/H ≈ 0.07, 13 % at 0.67 on the circular cell over the soft
+    /// h/b = 1 particle) until the chain crosses itself (crate README, "Soft particles").
+    Vertex,
+}
+
 fn phys(stage: &'static str, e: impl std::fmt::Display) -> CasesError {
     CasesError::Physics {
         stage,
@@ -62,6 +86,8 @@ pub struct MembraneBody {
     #[serde(skip)]
     u_vertices: Vec<Vec2>,
     #[serde(skip)]
+    u_markers: Vec<Vec2>,
+    #[serde(skip)]
     element_loads: Vec<Vec2>,
     #[serde(skip)]
     vertex_loads: Vec<Vec2>,
@@ -86,6 +112,7 @@ impl MembraneBody {
             desired: Vec::new(),
             received: Vec::new(),
             u_vertices: Vec::new(),
+            u_markers: Vec::new(),
             element_loads: Vec::new(),
             vertex_loads: Vec::new(),
         };
@@ -119,6 +146,7 @@ impl MembraneBody {
             .map_err(|e| phys("membrane markers", e))?;
         self.received.resize(n, Vec2::zeros());
         self.u_vertices.resize(n, Vec2::zeros());
+        self.u_markers.resize(n, Vec2::zeros());
         self.element_loads.resize(n, Vec2::zeros());
         self.vertex_loads.resize(n, Vec2::zeros());
         self.marker_forces.resize(n, Vec2::zeros());
@@ -154,9 +182,11 @@ impl MembraneBody {
         Ok(())
     }
 
-    /// Explicit coupling, stage "advance": `x ← x + u(x) Δt` with `u` interpolated at the vertices, in
-    /// `substeps` sub-steps through the frozen fluid field (`x_{k+1} = x_k + (Δt/s) u(x_k)`; `s = 1` is the
-    /// single update), then the markers are refreshed.
+    /// Explicit coupling, stage "advance": `x ← x + ẋ Δt` with the vertex velocity `ẋ` taken from the fluid as
+    /// `velocity` says ([`MembraneVelocity`]: the adjoint of the force transfer, `ẋ_v = ½(u(X_{v−1}) + u(X_v))`
+    /// at the element midpoints `X_l = ½(x_l + x_{l+1})`, or `u(x_v)` at the vertex), in `substeps` sub-steps
+    /// through the frozen fluid field (`x_{k+1} = x_k + (Δt/s) ẋ(x_k)`; `s = 1` is the single update), then the
+    /// markers are refreshed.
     ///
     /// # Errors
     /// [`CasesError::Physics`] from sampling or if the new chain is degenerate (self-intersecting, inverted).
@@ -165,13 +195,30 @@ impl MembraneBody {
         kernel: &K,
         grid: &GridView<'_>,
         substeps: usize,
+        velocity: MembraneVelocity,
     ) -> Result<(), CasesError> {
         let s = substeps.max(1);
         let h = 1.0 / s as f64;
+        let n = self.scratch_x.len();
         self.scratch_x.copy_from_slice(self.membrane.positions());
         for _ in 0..s {
-            for (v, x) in self.scratch_x.iter_mut().enumerate() {
-                *x += velocity_clamped(kernel, grid, v, *x)? * h;
+            match velocity {
+                MembraneVelocity::Adjoint => {
+                    for l in 0..n {
+                        let mid = self.scratch_x[l]
+                            + (self.scratch_x[(l + 1) % n] - self.scratch_x[l]) * 0.5;
+                        self.u_markers[l] = velocity_clamped(kernel, grid, l, mid)?;
+                    }
+                    for v in 0..n {
+                        self.scratch_x[v] +=
+                            (self.u_markers[(v + n - 1) % n] + self.u_markers[v]) * (0.5 * h);
+                    }
+                }
+                MembraneVelocity::Vertex => {
+                    for (v, x) in self.scratch_x.iter_mut().enumerate() {
+                        *x += velocity_clamped(kernel, grid, v, *x)? * h;
+                    }
+                }
             }
         }
         self.membrane
@@ -347,7 +394,13 @@ mod tests {
                 .unwrap();
             let mut b = MembraneBody::new(m, MembraneCoupling::ExplicitForce).unwrap();
             let r0 = (b.vertices()[0] - c).norm();
-            b.advect(&MlsExponential::default(), &grid, s).unwrap();
+            b.advect(
+                &MlsExponential::default(),
+                &grid,
+                s,
+                MembraneVelocity::Vertex,
+            )
+            .unwrap();
             (b.vertices()[0] - c).norm() / r0 - 1.0
         };
         for s in [1_usize, 2, 8] {
@@ -362,6 +415,105 @@ mod tests {
         assert!(
             (ratio - 8.0).abs() < 0.1,
             "drift(s = 1)/drift(s = 8) = {ratio}, first order in Δt/s expects ≈ 8"
+        );
+    }
+
+    /// The adjoint vertex velocity (default) is the transpose of the force transfer: the power of the vertex
+    /// forces equals the power the marker forces put into the fluid, and the zigzag mode of the vertex velocity
+    /// vanishes; the vertex sampling has neither property (derived: `f_l ds_l = ½(F_l + F_{l+1})`).
+    #[test]
+    fn adjoint_vertex_velocity_is_the_transpose_of_the_force_transfer() {
+        use ibm_mls::{GridShape, MlsCubic};
+        use membrane::{IntegratorParams, Mesh, Stretching, shapes};
+        let (nx, ny) = (40, 40);
+        let u: Vec<Vec2> = (0..nx * ny)
+            .map(|k| {
+                let (x, y) = ((k % nx) as f64, (k / nx) as f64);
+                Vec2::new(
+                    (0.37 * x).sin() * (0.21 * y).cos(),
+                    (0.29 * x + 0.5).cos() * (0.43 * y).sin(),
+                ) * 1e-3
+            })
+            .collect();
+        let rho = vec![1.0; nx * ny];
+        let grid = GridView {
+            shape: GridShape {
+                nx,
+                ny,
+                periodic_x: false,
+                periodic_y: false,
+            },
+            rho: &rho,
+            u: &u,
+        };
+        let kernel = MlsCubic::default();
+        let c = Pt2::new(20.3, 19.7);
+        let body = || {
+            let mesh = Mesh::from_reference(shapes::circle(c, 8.0, 1.0).unwrap()).unwrap();
+            let m = Membrane::new(mesh, 1.0, IntegratorParams::default())
+                .unwrap()
+                .with_model(Stretching::new(0.01).unwrap())
+                .unwrap();
+            MembraneBody::new(m, MembraneCoupling::ExplicitForce).unwrap()
+        };
+        let n = body().vertices().len();
+        assert_eq!(n % 2, 0, "an even vertex count for the zigzag mode");
+        let forces: Vec<Vec2> = (0..n)
+            .map(|v| Vec2::new((1.3 * v as f64).sin(), (0.7 * v as f64 + 0.2).cos()))
+            .collect();
+        let velocities = |mode: MembraneVelocity| {
+            let mut b = body();
+            let x0 = b.vertices().to_vec();
+            b.advect(&kernel, &grid, 1, mode).unwrap();
+            b.vertices()
+                .iter()
+                .zip(&x0)
+                .map(|(x, x0)| x - x0)
+                .collect::<Vec<Vec2>>()
+        };
+        let b = body();
+        let x = b.vertices();
+        let marker_power: f64 = (0..n)
+            .map(|l| {
+                let mid = x[l] + (x[(l + 1) % n] - x[l]) * 0.5;
+                let f = (forces[l] + forces[(l + 1) % n]) * 0.5;
+                f.dot(&velocity_clamped(&kernel, &grid, l, mid).unwrap())
+            })
+            .sum();
+        let power = |v: &[Vec2]| -> f64 { forces.iter().zip(v).map(|(f, v)| f.dot(v)).sum() };
+        let zigzag = |v: &[Vec2]| -> f64 {
+            v.iter()
+                .enumerate()
+                .map(|(k, v)| if k % 2 == 0 { *v } else { -*v })
+                .sum::<Vec2>()
+                .norm()
+        };
+        let scale: f64 = velocities(MembraneVelocity::Vertex)
+            .iter()
+            .map(|v| v.norm())
+            .sum();
+        let adj = velocities(MembraneVelocity::Adjoint);
+        // ẋ is recovered as x_new − x_old at |x| ≈ 20 with |ẋ| ≈ 10⁻³: round-off ~10⁻¹² relative
+        assert!(
+            (power(&adj) - marker_power).abs() < 1e-9 * marker_power.abs(),
+            "adjoint: Σ F_v·ẋ_v = {} against Σ f_l ds_l·u(X_l) = {marker_power}",
+            power(&adj)
+        );
+        assert!(
+            zigzag(&adj) < 1e-10 * scale,
+            "adjoint: zigzag component {} of Σ|ẋ| = {scale}",
+            zigzag(&adj)
+        );
+        let vtx = velocities(MembraneVelocity::Vertex);
+        assert!(
+            (power(&vtx) - marker_power).abs() > 1e-3 * marker_power.abs(),
+            "vertex sampling is not the adjoint: {} vs {marker_power}",
+            power(&vtx)
+        );
+        assert!(
+            zigzag(&vtx) > 1e-6 * scale,
+            "vertex sampling drives the zigzag mode: {} of {scale}",
+            zigzag(&vtx)
         );
     }
 }
