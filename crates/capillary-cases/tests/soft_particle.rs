@@ -54,7 +54,7 @@ fn run(velocity: MembraneVelocity) -> (Result<f64, String>, f64) {
         if let Err(e) = s.step() {
             return (Err(format!("t* = {:.3}: {e}", s.t_star())), worst);
         }
-        if s.steps() % 500 == 0 {
+        if s.steps().is_multiple_of(500) {
             worst = worst.max(zigzag_strain(&s));
         }
     }
