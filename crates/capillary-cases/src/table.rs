@@ -921,6 +921,18 @@ impl ParameterTable {
                 "assumption (mls_cubic_spline; seed reading mls_exponential) / option",
             ));
             rows.push(row(
+                "membrane vertex velocity (explicit coupling)",
+                match cfg.ibm.membrane_velocity {
+                    crate::coupling::membrane::MembraneVelocity::Adjoint => "adjoint",
+                    crate::coupling::membrane::MembraneVelocity::Vertex => "vertex",
+                },
+                None,
+                "",
+                None,
+                None,
+                "assumption (adjoint: the transpose of the midpoint force transfer) / option",
+            ));
+            rows.push(row(
                 "multi-direct forcing iterations",
                 "N_it",
                 None,
