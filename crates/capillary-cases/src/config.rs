@@ -730,8 +730,8 @@ pub struct ContactConfig {
     /// How a free rigid particle meets the lower wall: `constraint` (default) keeps its outline at least
     /// `phys_particle_wall_range` above the wall as a frictionless, inelastic contact
     /// (`rigid_body::RigidBody2::constrain_to_half_space`, applied after each rigid step); `repulsion` applies the
-    /// particle–wall repulsion above instead (the default until the eighth session). Soft particles always use the
-    /// repulsion. Why: the repulsion's stiffness `5F/(2d)` grows as `d^{-7/2}`; integrated explicitly with the
+    /// particle–wall repulsion above instead (the default until the eighth session). `phys_particle_wall_range = 0`
+    /// disables either. Soft particles always use the repulsion. Why: the repulsion's stiffness `5F/(2d)` grows as `d^{-7/2}`; integrated explicitly with the
     /// particle's mass it is unstable once the base is pressed a few nanometres into its range, and a rigid
     /// particle pulled down by anchored bonds (`adhesion.bond_geometry = "anchored"`) oscillates through it into the
     /// wall (crate README, "Rigid particles on the wall") \[assumption\].

@@ -88,6 +88,8 @@ pub struct MembraneBody {
     #[serde(skip)]
     u_markers: Vec<Vec2>,
     #[serde(skip)]
+    scratch_mid: Vec<Pt2>,
+    #[serde(skip)]
     element_loads: Vec<Vec2>,
     #[serde(skip)]
     vertex_loads: Vec<Vec2>,
@@ -113,6 +115,7 @@ impl MembraneBody {
             received: Vec::new(),
             u_vertices: Vec::new(),
             u_markers: Vec::new(),
+            scratch_mid: Vec::new(),
             element_loads: Vec::new(),
             vertex_loads: Vec::new(),
         };
@@ -147,6 +150,7 @@ impl MembraneBody {
         self.received.resize(n, Vec2::zeros());
         self.u_vertices.resize(n, Vec2::zeros());
         self.u_markers.resize(n, Vec2::zeros());
+        self.scratch_mid.resize(n, Pt2::origin());
         self.element_loads.resize(n, Vec2::zeros());
         self.vertex_loads.resize(n, Vec2::zeros());
         self.marker_forces.resize(n, Vec2::zeros());
@@ -199,19 +203,24 @@ impl MembraneBody {
     ) -> Result<(), CasesError> {
         let s = substeps.max(1);
         let h = 1.0 / s as f64;
-        let n = self.scratch_x.len();
         self.scratch_x.copy_from_slice(self.membrane.positions());
         for _ in 0..s {
             match velocity {
                 MembraneVelocity::Adjoint => {
-                    for l in 0..n {
-                        let mid = self.scratch_x[l]
-                            + (self.scratch_x[(l + 1) % n] - self.scratch_x[l]) * 0.5;
-                        self.u_markers[l] = velocity_clamped(kernel, grid, l, mid)?;
+                    // u at the markers X_l = ½(x_l + x_{l+1}), then the ½/½ element-to-vertex split, the
+                    // transpose of the vertex-to-marker force average
+                    self.membrane
+                        .mesh()
+                        .element_centroids_into(&self.scratch_x, &mut self.scratch_mid);
+                    for (l, (u, x)) in self.u_markers.iter_mut().zip(&self.scratch_mid).enumerate()
+                    {
+                        *u = velocity_clamped(kernel, grid, l, *x)?;
                     }
-                    for v in 0..n {
-                        self.scratch_x[v] +=
-                            (self.u_markers[(v + n - 1) % n] + self.u_markers[v]) * (0.5 * h);
+                    self.u_vertices.iter_mut().for_each(|u| *u = Vec2::zeros());
+                    ibm_mls::split_to_vertices(&self.u_markers, &mut self.u_vertices)
+                        .map_err(|e| phys("membrane advection", e))?;
+                    for (x, u) in self.scratch_x.iter_mut().zip(&self.u_vertices) {
+                        *x += u * h;
                     }
                 }
                 MembraneVelocity::Vertex => {
@@ -361,11 +370,36 @@ mod tests {
         assert!(b.delta_p().abs() < 1e-14);
     }
 
+    /// A closed (non-periodic) grid view over `rho` and `u`.
+    fn closed_grid<'a>(nx: usize, ny: usize, rho: &'a [f64], u: &'a [Vec2]) -> GridView<'a> {
+        GridView {
+            shape: ibm_mls::GridShape {
+                nx,
+                ny,
+                periodic_x: false,
+                periodic_y: false,
+            },
+            rho,
+            u,
+        }
+    }
+
+    /// An explicitly coupled circular membrane of radius `r` (1Δx elements, stretching only).
+    fn circle_body(c: Pt2, r: f64) -> MembraneBody {
+        use membrane::{IntegratorParams, Mesh, Stretching, shapes};
+        let mesh = Mesh::from_reference(shapes::circle(c, r, 1.0).unwrap()).unwrap();
+        let m = Membrane::new(mesh, 1.0, IntegratorParams::default())
+            .unwrap()
+            .with_model(Stretching::new(0.01).unwrap())
+            .unwrap();
+        MembraneBody::new(m, MembraneCoupling::ExplicitForce).unwrap()
+    }
+
     #[test]
     fn sub_stepped_advection_converges_to_the_exact_rotation_at_first_order() {
         // Frozen rigid rotation u = ω ẑ × (x − c): the exact trajectory keeps |x − c|; s forward-Euler sub-steps
         // of Δt/s grow it by (1 + ω²/s²)^{s/2} − 1 ≈ ω²/(2s) (derived). MLS reproduces linear fields exactly.
-        use ibm_mls::{GridShape, MlsExponential};
+        use ibm_mls::MlsExponential;
         let (nx, ny) = (40, 40);
         let c = Pt2::new(20.0, 20.0);
         let omega = 0.05;
@@ -376,23 +410,9 @@ mod tests {
             })
             .collect();
         let rho = vec![1.0; nx * ny];
-        let grid = GridView {
-            shape: GridShape {
-                nx,
-                ny,
-                periodic_x: false,
-                periodic_y: false,
-            },
-            rho: &rho,
-            u: &u,
-        };
+        let grid = closed_grid(nx, ny, &rho, &u);
         let radius_error = |s: usize| {
-            let mesh = Mesh::from_reference(shapes::circle(c, 5.0, 1.0).unwrap()).unwrap();
-            let m = Membrane::new(mesh, 1.0, IntegratorParams::default())
-                .unwrap()
-                .with_model(Stretching::new(0.01).unwrap())
-                .unwrap();
-            let mut b = MembraneBody::new(m, MembraneCoupling::ExplicitForce).unwrap();
+            let mut b = circle_body(c, 5.0);
             let r0 = (b.vertices()[0] - c).norm();
             b.advect(
                 &MlsExponential::default(),
@@ -423,8 +443,7 @@ mod tests {
     /// vanishes; the vertex sampling has neither property (derived: `f_l ds_l = ½(F_l + F_{l+1})`).
     #[test]
     fn adjoint_vertex_velocity_is_the_transpose_of_the_force_transfer() {
-        use ibm_mls::{GridShape, MlsCubic};
-        use membrane::{IntegratorParams, Mesh, Stretching, shapes};
+        use ibm_mls::MlsCubic;
         let (nx, ny) = (40, 40);
         let u: Vec<Vec2> = (0..nx * ny)
             .map(|k| {
@@ -436,26 +455,10 @@ mod tests {
             })
             .collect();
         let rho = vec![1.0; nx * ny];
-        let grid = GridView {
-            shape: GridShape {
-                nx,
-                ny,
-                periodic_x: false,
-                periodic_y: false,
-            },
-            rho: &rho,
-            u: &u,
-        };
+        let grid = closed_grid(nx, ny, &rho, &u);
         let kernel = MlsCubic::default();
         let c = Pt2::new(20.3, 19.7);
-        let body = || {
-            let mesh = Mesh::from_reference(shapes::circle(c, 8.0, 1.0).unwrap()).unwrap();
-            let m = Membrane::new(mesh, 1.0, IntegratorParams::default())
-                .unwrap()
-                .with_model(Stretching::new(0.01).unwrap())
-                .unwrap();
-            MembraneBody::new(m, MembraneCoupling::ExplicitForce).unwrap()
-        };
+        let body = || circle_body(c, 8.0);
         let n = body().vertices().len();
         assert_eq!(n % 2, 0, "an even vertex count for the zigzag mode");
         let forces: Vec<Vec2> = (0..n)
