@@ -477,11 +477,15 @@ impl Scene {
     /// One coupled step. **This order is the contract** (style.md §4); `tests/step_order.rs` pins it.
     ///
     /// 1. `forces` — Lagrangian forces on the bodies from the current fluid fields: normal-probe hydrodynamic
-    ///    loads (physics.md §5.6), contact repulsion (cell–particle, cell–walls), bond forces (§6.4). Membrane
-    ///    internal forces are evaluated inside the membrane step.
-    /// 2. `advance` — membrane vertices move with the fluid velocity interpolated at them plus ½F/m (§6.2,
-    ///    sub-stepped if needed); rigid bodies integrate (§6.3). Their new velocities become the desired marker
-    ///    velocities `U^d`.
+    ///    loads on rigid particles (physics.md §5.6), contact repulsion (cell–particle, cell–walls, soft
+    ///    particle–wall; rigid particle–wall only with `contact.rigid_particle_wall = "repulsion"`), bond forces
+    ///    (§6.4). Explicit coupling (default): membrane internal + external vertex forces become marker force
+    ///    densities `½(F_l + F_{l+1})/ds_l` at the element midpoints.
+    /// 2. `advance` — explicit coupling: membrane vertices move with the adjoint velocity
+    ///    `½(u(X_{v−1}) + u(X_v))` of the markers (`ibm.membrane_velocity`; `structure_substeps` sub-steps);
+    ///    seed coupling: the fluid velocity at the vertices plus ½F/m (§6.2). Rigid bodies integrate (§6.3), then
+    ///    a free rigid particle is held above the wall by the non-penetration constraint (default). Rigid bodies'
+    ///    new velocities become the desired marker velocities `U^d`.
     /// 3. `clear_force` — the Eulerian body-force field is cleared, once (no other drive: the flow is driven by
     ///    the inlet).
     /// 4. `ibm` — macroscopic fields of the current populations with the empty force (the unforced `u*`), then
