@@ -23,6 +23,7 @@
 //! | [`table`] | parameter table (SI / lattice / dimensionless + stability numbers), Markdown and CSV |
 //! | [`observables`] | δp, r, N_L/N_L,0, time series and summary |
 //! | [`output`] | run directory, atomic writes, PNG figures, VTK `.vti`/`.vtp`/`.pvd` |
+//! | [`provenance`] | code version, git commit and configuration hash carried by every output |
 //! | [`scenes`] | registry of scenes with embedded default TOMLs |
 //! | [`sweep`] | sweep definitions (any field an axis) and the study's matrix |
 //!
@@ -46,6 +47,7 @@ pub mod coupling;
 pub mod error;
 pub mod observables;
 pub mod output;
+pub mod provenance;
 pub mod run;
 pub mod scene;
 pub mod scenes;

@@ -85,12 +85,7 @@ fn every(steps_per_unit: f64, interval: f64) -> Option<u64> {
     (interval > 0.0).then(|| ((interval * steps_per_unit).round() as u64).max(1))
 }
 
-/// A stable 64-bit FNV-1a hash (cache keys; not cryptographic).
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-        (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
-}
+pub use crate::provenance::fnv1a;
 
 /// The pre-relaxed shape of a bullet (from circular) or parachute (from biconcave) cell: the cell alone is run in
 /// the same flow for `cell.relax_time` and its final outline, relative to the centroid, is returned. Cached in
