@@ -88,20 +88,19 @@ fn mach_edge_of_lbm_core_inside_runs_outside_is_refused() {
 }
 
 #[test]
-fn small_tau_edge_of_lbm_core_channel_is_stopped_by_the_mach_check() {
-    // Zou–He channel with BGK: τ = 0.6 runs, τ = 0.55 grows a boundary instability at any Mach number, which the
-    // per-step check stops as soon as the flow exceeds Ma = 0.3 (measured at step 467 for Ma = 0.01)
+fn small_tau_edge_of_lbm_core_channel_is_refused_by_the_bgk_zou_he_bound() {
+    // Zou–He channel with BGK: τ = 0.6 runs; below lbm-core's BGK_ZOU_HE_TAU_MIN = 0.565 the Zou–He
+    // conditions grow a boundary instability at any Mach number (before the bound: τ = 0.55 stopped by the
+    // Mach check at step 467 for Ma = 0.01), so the boundary is refused when it is attached
     assert_stable(
         &channel_outcome(0.6, 0.01, 65, 17, 3000),
         "channel τ = 0.6, Ma = 0.01",
     );
     let o = channel_outcome(0.55, 0.01, 65, 17, 3000);
-    assert_stopped(&o, "channel τ = 0.55, Ma = 0.01");
-    assert!(
-        o.message()
-            .contains("of flow velocity exceeds the limit 0.3"),
-        "{}",
-        o.message()
+    assert_refused(
+        &o,
+        "unstable with BGK below tau = 5.65e-1",
+        "channel τ = 0.55, Ma = 0.01",
     );
 }
 

@@ -112,6 +112,26 @@ pub enum LbmError {
         /// The accepted range, in words.
         accepted: &'static str,
     },
+    /// A boundary condition that is linearly unstable with the chosen collision operator at this τ
+    /// (see [`crate::boundary::BGK_ZOU_HE_TAU_MIN`]). Refused when the boundary is attached or the
+    /// boundaries are prepared, unless [`Solver::set_boundary_stability_check`](crate::Solver::set_boundary_stability_check)
+    /// turned the check off.
+    #[error(
+        "boundary `{name}` on the {edge:?} edge with BGK at tau = {tau:e}: the Zou–He on-node \
+         conditions are unstable with BGK below tau = {min_tau:e} (measured; accepted tau >= \
+         {min_tau:e}); use TRT (Trt::with_tau), which is stable there, a larger tau, or halfway \
+         bounce-back walls"
+    )]
+    UnstableBoundary {
+        /// Boundary name.
+        name: &'static str,
+        /// Edge it was attached to.
+        edge: crate::boundary::Edge,
+        /// The relaxation time of the solver.
+        tau: f64,
+        /// The smallest τ at which the boundary is accepted with this collision operator.
+        min_tau: f64,
+    },
     /// A restored state does not fit this solver.
     #[error("checkpoint does not fit this solver: {0}")]
     StateMismatch(String),

@@ -21,8 +21,9 @@
 //! * **Macroscopic fields**: density, pressure, velocity, deviatoric stress from the
 //!   non-equilibrium populations (with the force correction).
 //! * **Errors** ([`LbmError`]): τ out of range, Mach number too high, density outside the weakly
-//!   compressible band, grid too small, missing or conflicting boundaries, non-finite values (with
-//!   the step and the node).
+//!   compressible band, grid too small, missing or conflicting boundaries, Zou–He boundaries with
+//!   BGK below τ = 0.565 (linearly unstable there, measured: [`boundary::BGK_ZOU_HE_TAU_MIN`]; use
+//!   [`Trt`]), non-finite values (with the step and the node).
 //!
 //! ## Units and conventions
 //! Lattice units throughout: Δx = Δt = 1, reference density ρ₀ = 1, c_s² = 1/3, pressure

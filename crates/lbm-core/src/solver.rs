@@ -21,9 +21,12 @@ use nalgebra::Matrix2;
 /// [`Solver::set_density_limit`] to about the Ma² of the flow for production runs.
 pub const DEFAULT_DENSITY_LIMIT: f64 = 0.5;
 
-/// Default limit of the lattice Mach number |u|/c_s accepted for prescribed and initial velocities
-/// and checked by [`Solver::check`]. Compressibility errors grow as Ma²; 0.3 is the usual upper end
-/// of the usable range for the D2Q9 second-order equilibrium (Krüger et al. 2017, §7.3.2).
+/// Default acceptance limit of the lattice Mach number |u|/c_s for prescribed and initial velocities,
+/// also checked by [`Solver::check`] (change it with [`Solver::set_mach_limit`]). Compressibility
+/// errors grow as Ma²; 0.3 is the usual upper end of the usable range for the D2Q9 second-order
+/// equilibrium (Krüger et al. 2017, §7.3.2). This is a refusal bound, not an accuracy target: the unit
+/// converter chooses lattice scalings against the tighter accuracy bound
+/// [`units::ACCURACY_MACH_LIMIT`](crate::units::ACCURACY_MACH_LIMIT) (0.1, errors ≲ 1 %).
 pub const DEFAULT_MACH_LIMIT: f64 = 0.3;
 
 /// Default of [`Solver::set_parallel_min_nodes`]. Measured (docs/performance.md): a 600 × 60 lattice
@@ -88,6 +91,7 @@ pub struct Solver<C: Collision, F: Forcing> {
     density_limit: f64,
     parallel_min_nodes: usize,
     prefetch_min_bytes: usize,
+    boundary_stability_check: bool,
 }
 
 impl<C: Collision, F: Forcing> std::fmt::Debug for Solver<C, F> {
@@ -146,6 +150,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             density_limit: DEFAULT_DENSITY_LIMIT,
             parallel_min_nodes: DEFAULT_PARALLEL_MIN_NODES,
             prefetch_min_bytes: DEFAULT_PREFETCH_MIN_BYTES,
+            boundary_stability_check: true,
         };
         s.initialize_equilibrium(|_, _| (1.0, Vec2::zeros()))?;
         Ok(s)
@@ -228,9 +233,41 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         Ok(())
     }
 
+    /// Whether boundaries that are linearly unstable with this collision operator at this τ are
+    /// refused (default `true`; see [`Boundary::bgk_tau_min`] and
+    /// [`boundary::BGK_ZOU_HE_TAU_MIN`](crate::boundary::BGK_ZOU_HE_TAU_MIN)). Turning it off is for
+    /// studying the instability itself, or for flows known to stay free of perturbations (a
+    /// force-driven channel started at rest reproduces the Poiseuille profile to round-off at
+    /// τ = 0.55 with BGK, while any perturbation grows there).
+    pub fn set_boundary_stability_check(&mut self, enabled: bool) {
+        self.boundary_stability_check = enabled;
+        self.boundaries_ready = false;
+    }
+
+    fn check_boundary_stability(&self, boundary: &dyn Boundary) -> Result<(), LbmError> {
+        let rates = self.collision.rates();
+        let tau = self.collision.tau();
+        if let Some(min_tau) = boundary.bgk_tau_min()
+            && self.boundary_stability_check
+            && rates.odd == rates.even
+            && tau < min_tau
+        {
+            return Err(LbmError::UnstableBoundary {
+                name: boundary.name(),
+                edge: boundary.edge(),
+                tau,
+                min_tau,
+            });
+        }
+        Ok(())
+    }
+
     /// Attach a boundary condition. Errors if its edge lies on a periodic axis or already has a
-    /// boundary, or if it prescribes a speed beyond the Mach limit.
+    /// boundary, if it prescribes a speed beyond the Mach limit, or if it is unstable with a BGK
+    /// collision at this τ ([`LbmError::UnstableBoundary`]; Zou–He boundaries below
+    /// [`boundary::BGK_ZOU_HE_TAU_MIN`](crate::boundary::BGK_ZOU_HE_TAU_MIN) = 0.565).
     pub fn add_boundary(&mut self, boundary: Box<dyn Boundary>) -> Result<&mut Self, LbmError> {
+        self.check_boundary_stability(boundary.as_ref())?;
         let edge = boundary.edge();
         if edge.on_periodic_axis(&self.lattice) {
             return Err(LbmError::BoundaryConflict {
@@ -279,6 +316,9 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             return Ok(());
         }
         let lat = self.lattice;
+        for b in &self.boundaries {
+            self.check_boundary_stability(b.as_ref())?;
+        }
         for edge in Edge::ALL {
             if !edge.on_periodic_axis(&lat) && self.kind_of(edge).is_none() {
                 return Err(LbmError::MissingBoundary { edge });

@@ -37,8 +37,10 @@
 //! # Limits
 //!
 //! [`UnitConverter::new`] rejects non-positive or non-finite inputs, `τ ≤ ½` (zero or negative viscosity) and a
-//! lattice Mach number above [`DEFAULT_MACH_LIMIT`] (0.1, so compressibility errors `O(Ma²)` stay ≲ 1 %); use
-//! [`UnitConverter::with_mach_limit`] to choose another bound.
+//! lattice Mach number above [`ACCURACY_MACH_LIMIT`] (0.1, so compressibility errors `O(Ma²)` stay ≲ 1 %); use
+//! [`UnitConverter::with_mach_limit`] to choose another bound. This is an accuracy bound on the chosen lattice
+//! scaling; the solver's own acceptance bound on any velocity it meets is the looser
+//! [`crate::DEFAULT_MACH_LIMIT`] (0.3, [`crate::Solver::set_mach_limit`]).
 //!
 //! # Example
 //!
@@ -52,11 +54,14 @@
 //! assert!((k_s - 3.70e-3).abs() < 1e-5);
 //! ```
 
-/// Default upper bound on the lattice Mach number `Ma = √3 u_lu` accepted by [`UnitConverter::new`].
+/// Accuracy bound on the lattice Mach number `Ma = √3 u_lu` of the chosen scaling, applied by
+/// [`UnitConverter::new`] (choose another with [`UnitConverter::with_mach_limit`]).
 ///
 /// 0.1 keeps the `O(Ma²)` compressibility error of the weakly compressible LBM near 1 % (Krüger et al. 2017,
-/// *The Lattice Boltzmann Method*, §7.3 \[literature\]).
-pub const DEFAULT_MACH_LIMIT: f64 = 0.1;
+/// *The Lattice Boltzmann Method*, §7.3 \[literature\]). Not to be confused with [`crate::DEFAULT_MACH_LIMIT`]
+/// (0.3), the solver's default acceptance bound on prescribed, initial and computed velocities, beyond which
+/// the D2Q9 second-order equilibrium stops being usable at all.
+pub const ACCURACY_MACH_LIMIT: f64 = 0.1;
 
 /// Lattice speed of sound `c_s = 1/√3` (D2Q9, lattice units).
 const CS: f64 = 0.577_350_269_189_625_8;
@@ -179,7 +184,7 @@ pub struct UnitConverter {
 }
 
 impl UnitConverter {
-    /// Builds the converter with the default Mach limit [`DEFAULT_MACH_LIMIT`].
+    /// Builds the converter with the accuracy Mach bound [`ACCURACY_MACH_LIMIT`] (0.1).
     ///
     /// `n_h` is the number of lattice spacings across the channel, `N_H = H/Δx` (a channel of `N_H + 1` nodes
     /// with on-node walls).
@@ -192,7 +197,7 @@ impl UnitConverter {
         n_h: usize,
         choice: LatticeChoice,
     ) -> Result<Self, UnitsError> {
-        Self::with_mach_limit(scales, n_h, choice, DEFAULT_MACH_LIMIT)
+        Self::with_mach_limit(scales, n_h, choice, ACCURACY_MACH_LIMIT)
     }
 
     /// As [`UnitConverter::new`] with an explicit upper bound `mach_limit` on `√3 u_lu` (must be in (0, 1]).

@@ -14,6 +14,11 @@
 //! x-normal boundaries then act on the rows in between. A halfway wall ([`BounceBack`]) lies
 //! half a spacing outside its row, so the x-normal boundaries act on every row, after it.
 //!
+//! # Stability with BGK near τ = ½
+//! The Zou–He conditions ([`ZouHeWall`], [`ZouHeVelocity`], [`ZouHePressure`]) are linearly unstable
+//! with BGK for τ below [`BGK_ZOU_HE_TAU_MIN`] (measured; see there): the solver refuses them with
+//! [`LbmError::UnstableBoundary`]. TRT and halfway bounce-back ([`BounceBack`]) are stable there.
+//!
 //! # Body force at boundary nodes
 //! With Guo forcing the reported velocity is u = (Σ f e + F/2)/ρ, so Zou–He boundaries impose
 //! Σ f e = ρ u_w − F/2 at nodes that carry a body force F (physics.md §4, last paragraph).
@@ -22,7 +27,7 @@ mod bounce_back;
 pub mod zou_he;
 
 pub use bounce_back::BounceBack;
-pub use zou_he::{ZouHePressure, ZouHeVelocity, ZouHeWall};
+pub use zou_he::{BGK_ZOU_HE_TAU_MIN, ZouHePressure, ZouHeVelocity, ZouHeWall};
 
 use crate::{Lattice, LbmError, PdfField, Vec2};
 
@@ -129,6 +134,12 @@ pub trait Boundary: Send + Sync {
     /// Largest speed it prescribes (lattice units), for the Mach-number check.
     fn max_speed(&self) -> f64 {
         0.0
+    }
+    /// Smallest relaxation time τ at which this boundary is linearly stable with a single-relaxation-time
+    /// (BGK) collision, if it has one (measured; `None`: no such limit known). The solver refuses the
+    /// boundary below it with [`LbmError::UnstableBoundary`]; TRT is not affected.
+    fn bgk_tau_min(&self) -> Option<f64> {
+        None
     }
     /// Called by the solver when the boundary is attached: check it fits `lattice` and store
     /// the span of edge nodes it acts on.

@@ -24,6 +24,23 @@
 //! f₆ = f₈ = ½[ρ_c − (f₀ + … )] of physics.md §4.
 
 use super::{Boundary, BoundaryKind, Edge, EdgeSpan, check_profile_len};
+
+/// Smallest BGK relaxation time accepted with a Zou–He boundary (wall, velocity or pressure).
+///
+/// Measured (lbm-core `tests/bgk_zou_he_stability.rs`): with BGK the Zou–He on-node conditions carry
+/// a linearly unstable mode below τ ≈ 0.56, whatever the Mach number and the resolution. It is not a
+/// property of the corner rule: a force-driven channel periodic in x with Zou–He walls and no corner,
+/// started from a 10⁻⁴ density perturbation, diverges at step 899 (τ = 0.555) and 3 499 (τ = 0.56) and
+/// runs 50 000 steps at τ = 0.565; the closed channel (parabolic Zou–He inlet, pressure outlet, Zou–He
+/// walls, N_H = 41 and 82) diverges at every u_max from 0.005 to 0.16 for τ ≤ 0.56 (steps 149–4 649,
+/// near the inlet–wall corner, where the start-up perturbation is strongest; the same with five other
+/// corner treatments and with halfway bounce-back walls and the Zou–He inlet) and runs at τ ≥ 0.58;
+/// at rest, from round-off alone, it diverges at τ = 0.52 by step 449 in the middle of a wall; a
+/// perturbed plug flow between a Zou–He inlet and outlet, periodic in y (no wall), diverges at step 199
+/// (τ = 0.52) and 1 199 (τ = 0.55). τ = 0.5625 and 0.565 run 200 000 steps of the periodic case. With
+/// TRT (Λ = 3/16, odd rate ω⁻ far from 2) the same channels run at τ = 0.505–0.52. 0.565 is the
+/// smallest τ measured stable; the refusal bound is that value.
+pub const BGK_ZOU_HE_TAU_MIN: f64 = 0.565;
 use crate::d2q9::{C, OPPOSITE, Q, W};
 use crate::{Lattice, LbmError, PdfField, Vec2};
 
@@ -192,6 +209,9 @@ impl Boundary for ZouHeVelocity {
     fn name(&self) -> &'static str {
         "Zou–He velocity"
     }
+    fn bgk_tau_min(&self) -> Option<f64> {
+        Some(BGK_ZOU_HE_TAU_MIN)
+    }
     fn edge(&self) -> Edge {
         self.edge
     }
@@ -241,6 +261,9 @@ impl ZouHePressure {
 impl Boundary for ZouHePressure {
     fn name(&self) -> &'static str {
         "Zou–He pressure"
+    }
+    fn bgk_tau_min(&self) -> Option<f64> {
+        Some(BGK_ZOU_HE_TAU_MIN)
     }
     fn edge(&self) -> Edge {
         self.edge
@@ -298,6 +321,9 @@ impl ZouHeWall {
 impl Boundary for ZouHeWall {
     fn name(&self) -> &'static str {
         "Zou–He wall"
+    }
+    fn bgk_tau_min(&self) -> Option<f64> {
+        Some(BGK_ZOU_HE_TAU_MIN)
     }
     fn edge(&self) -> Edge {
         self.edge

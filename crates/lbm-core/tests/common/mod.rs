@@ -14,6 +14,10 @@ pub fn force_driven_poiseuille<C: Collision>(
 ) -> f64 {
     let lat = Lattice::channel(2, ny, true);
     let mut s = Solver::new(lat, collision, Guo).unwrap();
+    // The figures are of the unperturbed flow: at τ = 0.55 BGK with Zou–He walls is below the refusal
+    // bound lbm_core::boundary::BGK_ZOU_HE_TAU_MIN (a perturbation would grow), but this start-up from rest
+    // stays on the Poiseuille solution to round-off.
+    s.set_boundary_stability_check(false);
     if on_node {
         s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
             .unwrap();
