@@ -36,8 +36,51 @@ pub enum DirectForcingScheme {
     #[default]
     HalfShift,
     /// γ = 1, predictor–corrector (Favier, Revell & Pinelli 2014; LUMA): pass as `GridView::u` the predicted
-    /// velocity of an unforced collide-and-stream (lbm-core `predict_velocity()`); the corrected step then
-    /// changes the velocity by Δf/ρ. The caller restores the populations and re-runs the step with the force.
+    /// velocity of an unforced collide-and-stream; the corrected step then changes the velocity by Δf/ρ. The
+    /// caller restores the populations and re-runs the step with the force. lbm-core has no single predictor
+    /// call: the prediction is [`Solver::state`], an unforced [`Solver::step`] and
+    /// [`Solver::compute_macroscopic`]; the correction is [`Solver::restore_state`], the force written into
+    /// [`Solver::body_force_mut`] and the step again (twice the cost of a step, and a state copy):
+    ///
+    /// ```
+    /// use ibm_mls::{DirectForcingScheme, GridForceMut, GridShape, GridView, Ibm, IbmConfig, MlsExponential,
+    ///               Pt2, Vec2};
+    /// use lbm_core::{Bgk, Guo, Lattice, Solver};
+    /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+    /// let (nx, ny) = (16, 12);
+    /// let shape = GridShape { nx, ny, periodic_x: true, periodic_y: true };
+    /// let mut s = Solver::new(Lattice::periodic(nx, ny), Bgk::new(0.8)?, Guo)?;
+    /// s.initialize_equilibrium(|_, _| (1.0, Vec2::new(0.02, 0.0)))?;
+    /// let cfg = IbmConfig { scheme: DirectForcingScheme::PredictorCorrector, ..IbmConfig::default() };
+    /// let mut ibm = Ibm::new(MlsExponential::default(), cfg)?;
+    /// ibm.rebuild(&[Pt2::new(8.0, 6.0)], &[1.0], shape)?;     // one marker held at rest
+    ///
+    /// // Predictor: an unforced step from a saved state.
+    /// let saved = s.state();
+    /// s.clear_body_force();
+    /// s.step()?;
+    /// s.compute_macroscopic();
+    /// let at = |v: &[Vec2]| v[6 * nx + 8].x;                   // u_x at the marker's node
+    /// let predicted = at(s.velocity());
+    /// let mut force = vec![Vec2::zeros(); nx * ny];
+    /// let grid = GridView { shape, rho: s.density(), u: s.velocity() };
+    /// ibm.direct_forcing(&[Vec2::zeros()], &grid, &mut GridForceMut { shape, force: &mut force })?;
+    ///
+    /// // Corrector: back to the saved populations, the same step with the force.
+    /// s.restore_state(saved)?;
+    /// s.body_force_mut().copy_from_slice(&force);
+    /// s.step()?;
+    /// s.compute_macroscopic();
+    /// let corrected = at(s.velocity());
+    /// assert!(corrected < 0.9 * predicted, "the corrected step slows the fluid at the marker");
+    /// # Ok(()) }
+    /// ```
+    ///
+    /// [`Solver::state`]: https://docs.rs/lbm-core/latest/lbm_core/struct.Solver.html#method.state
+    /// [`Solver::step`]: https://docs.rs/lbm-core/latest/lbm_core/struct.Solver.html#method.step
+    /// [`Solver::compute_macroscopic`]: https://docs.rs/lbm-core/latest/lbm_core/struct.Solver.html#method.compute_macroscopic
+    /// [`Solver::restore_state`]: https://docs.rs/lbm-core/latest/lbm_core/struct.Solver.html#method.restore_state
+    /// [`Solver::body_force_mut`]: https://docs.rs/lbm-core/latest/lbm_core/struct.Solver.html#method.body_force_mut
     PredictorCorrector,
 }
 
