@@ -13,7 +13,11 @@ use capillary::capillary_cases::table::ParameterTable;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut cfg = scenes::find("cell_over_adhering_particle")?.config()?;
     let particle = cfg.particle.as_ref().ok_or("the scene has no particle")?;
-    assert_eq!(particle.mechanics, ParticleMechanics::Rigid, "the example is about a rigid particle");
+    assert_eq!(
+        particle.mechanics,
+        ParticleMechanics::Rigid,
+        "the example is about a rigid particle"
+    );
     cfg.lattice.n_h = 24;
     // Simulated Re 0.08 keeps the membrane stiffness K_s = ν u_max/Ca inside the explicit coupling's bound at
     // this resolution (Re 0.2 would need K_s = 0.23 > 0.1 and is refused).

@@ -10,7 +10,8 @@
 //! Run: `cargo run --release --example bell_survival` (in crates/adhesion-kinetics).
 
 use adhesion_kinetics::{
-    AdhesionError, Bell, BondPopulation, BondSpring, EventKind, KineticsMode, Ligand, Pt2, Substrate,
+    AdhesionError, Bell, BondPopulation, BondSpring, EventKind, KineticsMode, Ligand, Pt2,
+    Substrate,
 };
 
 fn main() -> Result<(), AdhesionError> {

@@ -5,7 +5,7 @@
 //!
 //! Measured with the defaults (explicit-force membrane coupling with the adjoint vertex velocity, MLS
 //! cubic-spline kernel, cell marker spacing 0.5 Δx, the study's k_b = 0 for the circular cell, rigid-wall
-//! constraint; N_H = 30, simulated Re = 0.1):
+//! constraint; N_H = 30, simulated Re = 0.1; re-measured by these tests: 0.01567, 0.02144, 0.05977):
 //! - Cell Alone, circular: δp(t·u_max/H = 5) = 0.0157 (max 0.0214 early, then a plateau); the study reports
 //!   0.034 (−54 %).
 //! - Fixed rigid particle, h/b = 1, circular cell: δp_max = 0.0598; the study reports 0.088 (−32 %).
@@ -44,7 +44,10 @@ fn run(cfg: &capillary_cases::config::SceneConfig) -> capillary_cases::observabl
 
 fn pinned(what: &str, got: f64, pin: f64, study: f64) {
     let gap = got / study - 1.0;
-    eprintln!("{what}: {got:.5} (pinned {pin}, the study {study}, gap {:+.0} %)", 100.0 * gap);
+    eprintln!(
+        "{what}: {got:.5} (pinned {pin}, the study {study}, gap {:+.0} %)",
+        100.0 * gap
+    );
     assert!(
         (got / pin - 1.0).abs() < PIN,
         "{what} = {got:.5}: moved from the pinned {pin} by more than {:.0} % (the study reports {study}; \

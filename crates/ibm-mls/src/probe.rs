@@ -11,7 +11,7 @@ pub type Mat2 = nalgebra::Matrix2<f64>;
 pub struct FieldSample {
     /// Density ρ \[lu\].
     pub rho: f64,
-    /// Pressure p = c_s² ρ \[lu\].
+    /// Pressure p = c_s² ρ \[lu\] (tens of per cent off on the surface of an immersed body: see [`sample`]).
     pub pressure: f64,
     /// Velocity u \[lu\].
     pub u: Vec2,
@@ -22,6 +22,20 @@ pub struct FieldSample {
 /// Samples ρ, p = c_s²ρ, u and ∇u at point `x` \[lu\]: ρ(X) = Σ φ_k ρ_k, u(X) = Σ φ_k u_k,
 /// ∂_β u_α(X) = Σ_k ∂_β φ_k u_α,k. Exact for linear fields with [`crate::Mls`] (anywhere, walls included).
 /// `index` names the point in errors.
+///
+/// # Not on the surface of an immersed body
+/// Sampled on (or within about one kernel half-width, 1.5 Δx, of) the markers of a direct-forced body, the
+/// pressure is wrong by tens of per cent: the diffuse interface spreads the body's force over the kernel
+/// support, so the sample averages the outer flow with the fluid inside the body. Measured on the
+/// Schäfer–Turek 2D-1 cylinder (`tests/schafer_turek.rs`; VALIDATION.md §5): the front–rear pressure
+/// difference Δp sampled on the surface points is 0.065–0.097 against the benchmark's 0.1174 (17–45 % low;
+/// with markers retracted 0.0897, −24 %, at N_D = 20 and 0.0974, −17 %, at N_D = 10; without retraction
+/// 0.0667, −43 %, and 0.0696, −41 %). Sample instead
+/// at a probe distance outside the **true** surface, with the markers retracted by
+/// [`crate::RETRACTION_MLS_EXPONENTIAL`] ([`crate::MarkerSet::fixed_retracted`]): this is what
+/// [`probe_loads_into`] does (h = 1.2 Δx along the outward normal; Δp within 3 % of the benchmark with
+/// retraction, measured).
+///
 pub fn sample<K: Kernel>(
     kernel: &K,
     grid: &GridView<'_>,

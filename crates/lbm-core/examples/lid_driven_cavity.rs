@@ -1,6 +1,6 @@
 //! Lid-driven cavity at Re = 100: writes the centre-line velocity profiles to CSV.
 //!
-//! `cargo run --release -p lbm-core --features parallel --example lid_driven_cavity [N] [OUT.csv]`
+//! `cargo run --release --example lid_driven_cavity [N] [OUT.csv]` (in crates/lbm-core)
 //!
 //! A square cavity of N × N nodes (default 129) with Zou–He walls on all four sides, the north
 //! one moving at U = 0.1 (lattice units), TRT collision with τ chosen so that Re = U (N − 1)/ν =

@@ -32,7 +32,10 @@ fn channel<C: Collision>(
     };
     add(&mut s, Box::new(ZouHeWall::no_slip(Edge::South)))?;
     add(&mut s, Box::new(ZouHeWall::no_slip(Edge::North)))?;
-    add(&mut s, Box::new(ZouHeVelocity::parabolic(Edge::West, u_max, &lat)))?;
+    add(
+        &mut s,
+        Box::new(ZouHeVelocity::parabolic(Edge::West, u_max, &lat)),
+    )?;
     add(&mut s, Box::new(ZouHePressure::new(Edge::East, 1.0)))?;
     s.initialize_equilibrium(|_, j| {
         let y = j as f64;
@@ -93,9 +96,15 @@ fn bgk_with_zou_he_boundaries_below_the_measured_limit_is_refused_naming_tau() {
     assert_eq!(BGK_ZOU_HE_TAU_MIN, 0.565, "the documented bound");
     // At the bound BGK is accepted, and TRT at any τ.
     let mut s = Solver::new(lat, Bgk::new(BGK_ZOU_HE_TAU_MIN).unwrap(), NoForce).unwrap();
-    assert!(s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South))).is_ok());
+    assert!(
+        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+            .is_ok()
+    );
     let mut s = Solver::new(lat, Trt::with_tau(0.518).unwrap(), NoForce).unwrap();
-    assert!(s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South))).is_ok());
+    assert!(
+        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+            .is_ok()
+    );
 }
 
 #[test]
@@ -115,7 +124,10 @@ fn bgk_zou_he_instability_brackets_the_bound() {
     );
     // TRT (Λ = 3/16) at τ = 0.518: stable.
     let trt = perturbed_periodic_walls(Trt::with_tau(0.518).unwrap(), 20_000);
-    assert_eq!(trt, 20_000, "TRT τ = 0.518 with Zou–He walls stopped at step {trt}");
+    assert_eq!(
+        trt, 20_000,
+        "TRT τ = 0.518 with Zou–He walls stopped at step {trt}"
+    );
 }
 
 #[test]

@@ -3,29 +3,45 @@
 //! the unit converter applies to the lattice scaling it derives (compressibility error O(Ma²) ≲ 1 %).
 
 use lbm_core::boundary::{Edge, ZouHeVelocity};
-use lbm_core::units::{ACCURACY_MACH_LIMIT, LatticeChoice, PhysicalScales, UnitConverter, UnitsError};
+use lbm_core::units::{
+    ACCURACY_MACH_LIMIT, LatticeChoice, PhysicalScales, UnitConverter, UnitsError,
+};
 use lbm_core::{Bgk, DEFAULT_MACH_LIMIT, Lattice, LbmError, NoForce, Solver};
 
 const CS: f64 = 0.577_350_269_189_625_8;
 
 #[test]
 fn solver_refusal_bound_is_0_3_and_converter_accuracy_bound_is_0_1() {
-    assert_eq!(DEFAULT_MACH_LIMIT, 0.3, "documented solver default (Krüger et al. 2017 §7.3.2)");
-    assert_eq!(ACCURACY_MACH_LIMIT, 0.1, "documented converter bound (O(Ma²) ≲ 1 %)");
+    assert_eq!(
+        DEFAULT_MACH_LIMIT, 0.3,
+        "documented solver default (Krüger et al. 2017 §7.3.2)"
+    );
+    assert_eq!(
+        ACCURACY_MACH_LIMIT, 0.1,
+        "documented converter bound (O(Ma²) ≲ 1 %)"
+    );
 
     // The solver refuses an inlet just above 0.3 and accepts one just below, naming the bound.
     let lat = Lattice::channel(10, 10, false);
     let mut s = Solver::new(lat, Bgk::new(0.8).unwrap(), NoForce).unwrap();
     let r = s
-        .add_boundary(Box::new(ZouHeVelocity::uniform(Edge::West, [0.301 * CS, 0.0].into(), &lat)))
+        .add_boundary(Box::new(ZouHeVelocity::uniform(
+            Edge::West,
+            [0.301 * CS, 0.0].into(),
+            &lat,
+        )))
         .map(|_| ());
     assert!(
         matches!(r, Err(LbmError::MachNumber { limit, .. }) if limit == DEFAULT_MACH_LIMIT),
         "Ma 0.301 must be refused with the limit 0.3: {r:?}"
     );
     assert!(
-        s.add_boundary(Box::new(ZouHeVelocity::uniform(Edge::West, [0.299 * CS, 0.0].into(), &lat)))
-            .is_ok(),
+        s.add_boundary(Box::new(ZouHeVelocity::uniform(
+            Edge::West,
+            [0.299 * CS, 0.0].into(),
+            &lat
+        )))
+        .is_ok(),
         "Ma 0.299 is inside the solver's 0.3"
     );
 
@@ -42,6 +58,7 @@ fn solver_refusal_bound_is_0_3_and_converter_accuracy_bound_is_0_1() {
     assert!(UnitConverter::new(PhysicalScales::seed(), 30, u(0.099)).is_ok());
     // … and accepts it with an explicit bound.
     assert!(
-        UnitConverter::with_mach_limit(PhysicalScales::seed(), 30, u(0.2), DEFAULT_MACH_LIMIT).is_ok()
+        UnitConverter::with_mach_limit(PhysicalScales::seed(), 30, u(0.2), DEFAULT_MACH_LIMIT)
+            .is_ok()
     );
 }

@@ -32,7 +32,8 @@ fn main() -> Result<(), membrane::MembraneError> {
 
     let g = 1.0 - 2.0 * k_e * s2 / m_v;
     let u = vec![Vec2::zeros(); n];
-    let radius = |c: &Membrane| c.positions().iter().map(|p| p.coords.norm()).sum::<f64>() / n as f64;
+    let radius =
+        |c: &Membrane| c.positions().iter().map(|p| p.coords.norm()).sum::<f64>() / n as f64;
     println!("| step | r − R (measured) | δ₀ gᵏ (analytic) | relative difference |");
     println!("|---|---|---|---|");
     let mut worst: f64 = 0.0;
@@ -44,7 +45,10 @@ fn main() -> Result<(), membrane::MembraneError> {
             worst = worst.max((got / want - 1.0).abs());
         }
         if k % 200 == 0 {
-            println!("| {k} | {got:.6e} | {want:.6e} | {:.1e} |", got / want - 1.0);
+            println!(
+                "| {k} | {got:.6e} | {want:.6e} | {:.1e} |",
+                got / want - 1.0
+            );
         }
     }
     let final_err = (radius(&cell) - r0).abs() / r0;

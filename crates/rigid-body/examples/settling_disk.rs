@@ -49,6 +49,9 @@ fn main() -> Result<(), RigidBodyError> {
         "largest deviation from the analytic curves: {worst:.1e} of the terminal values (Δt c/m = {:.3})",
         dt * c / m
     );
-    assert!(worst < 1e-2, "BDF2 off the analytic settling by {worst:.2e} (> 1 %)");
+    assert!(
+        worst < 1e-2,
+        "BDF2 off the analytic settling by {worst:.2e} (> 1 %)"
+    );
     Ok(())
 }
