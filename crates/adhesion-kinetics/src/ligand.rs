@@ -39,9 +39,12 @@ impl Ligand {
         })
     }
 
-    /// Site position on the chain `vertices` (caller guarantees `element < vertices.len()`).
+    /// Site position `x = (1 − f) v_e + f v_{e+1}` on the chain `vertices`.
+    ///
+    /// # Panics
+    /// If `element ≥ vertices.len()` (the population checks the chain length before calling it).
     #[inline]
-    pub(crate) fn site(&self, vertices: &[Pt2]) -> Pt2 {
+    pub fn site(&self, vertices: &[Pt2]) -> Pt2 {
         let n = vertices.len();
         let a = vertices[self.element];
         let b = vertices[if self.element + 1 == n {

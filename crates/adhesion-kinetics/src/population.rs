@@ -416,6 +416,49 @@ impl<R: RateLaw> BondPopulation<R> {
         Ok(())
     }
 
+    /// Per-ligand bond forces on the body \[force\] (diagnostic, e.g. output): `out[k]` is the force the bond of
+    /// ligand k exerts at its site, `−σ(y − λ) d` with `d` the unit bond direction of the geometry
+    /// ([`BondGeometry`]), and zero for a free ligand (or in [`KineticsMode::Off`]). Summed over the ligands it is
+    /// [`total_force`](Self::total_force); split to the vertices it is what
+    /// [`accumulate_forces`](Self::accumulate_forces) adds. Overwrites `out`.
+    ///
+    /// # Errors
+    /// As [`accumulate_forces`](Self::accumulate_forces); [`AdhesionError::LengthMismatch`] if `out` does not
+    /// have one entry per ligand. `out` is untouched on error.
+    pub fn ligand_forces_into(
+        &self,
+        vertices: &[Pt2],
+        substrate: &Substrate,
+        out: &mut [Vec2],
+    ) -> Result<(), AdhesionError> {
+        self.check_vertices(vertices)?;
+        if out.len() != self.ligands.len() {
+            return Err(AdhesionError::LengthMismatch {
+                what: "ligand forces",
+                got: out.len(),
+                expected: self.ligands.len(),
+            });
+        }
+        let off = matches!(self.mode, KineticsMode::Off);
+        for (l, b) in self.ligands.iter().zip(&self.state.bonds) {
+            if let (BondState::Bound { wall, .. }, false) = (*b, off) {
+                checked_wall(substrate, wall, l.id)?;
+                checked_site(l, vertices)?;
+            }
+        }
+        for ((l, b), o) in self.ligands.iter().zip(&self.state.bonds).zip(out.iter_mut()) {
+            *o = match (*b, off) {
+                (BondState::Bound { wall, anchor, .. }, false) => {
+                    let w = &substrate.walls[wall];
+                    let (y, dir) = bond_vector(self.options.geometry, w, &l.site(vertices), anchor);
+                    dir * (-self.spring.tension(y))
+                }
+                _ => Vec2::zeros(),
+            };
+        }
+        Ok(())
+    }
+
     /// Sum of the bond forces on the body \[force\] (diagnostic; same errors as
     /// [`accumulate_forces`](Self::accumulate_forces)).
     ///

@@ -254,3 +254,29 @@ fn anchored_bond_resists_sliding_and_wall_normal_bond_does_not() {
         }
     }
 }
+
+#[test]
+fn per_ligand_forces_are_the_bond_law_and_sum_to_the_total() {
+    // two ligands on the base element (fractions ¼, ¾) of a square at y0 = 20, one on the top element (out of
+    // range, stays free): each bound ligand carries −σ(y − λ) n = −3·7.5 ŷ, the free one zero
+    let spring = BondSpring::with_half_rest_length(3.0, 25.0).unwrap(); // λ = 12.5
+    let wall = Substrate::bottom(0.0).unwrap();
+    let v = square(20.0);
+    let ligands = vec![
+        Ligand::new(0, 0, 0.25).unwrap(),
+        Ligand::new(1, 0, 0.75).unwrap(),
+        Ligand::new(2, 2, 0.5).unwrap(),
+    ];
+    let mut pop = permanent(ligands, 4, spring);
+    assert_eq!(pop.bind_in_range(&v, &wall).unwrap(), 2);
+    let mut per = vec![Vec2::new(9.0, 9.0); 3];
+    pop.ligand_forces_into(&v, &wall, &mut per).unwrap();
+    let want = Vec2::new(0.0, -3.0 * (20.0 - 12.5));
+    assert_eq!(per[0], want, "bound ligand 0: −σ(y − λ) n");
+    assert_eq!(per[1], want, "bound ligand 1");
+    assert_eq!(per[2], Vec2::zeros(), "free ligand: no force");
+    let sum = per.iter().fold(Vec2::zeros(), |s, f| s + f);
+    assert_eq!(sum, pop.total_force(&v, &wall).unwrap());
+    assert_eq!(pop.ligands()[1].site(&v), Pt2::new(1.5, 20.0));
+    assert!(pop.ligand_forces_into(&v, &wall, &mut per[..2]).is_err());
+}

@@ -112,6 +112,14 @@ pub struct Summary {
     pub n_l_max: Option<f64>,
     /// Wall-clock seconds of the run.
     pub wall_seconds: f64,
+    /// What produced the run: code version, git commit and dirty flag, configuration hash (absent in summaries
+    /// written before provenance was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<crate::provenance::Provenance>,
+    /// The full resolved parameter set (the rows of `parameters.md`, machine-readable; absent in older
+    /// summaries).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<crate::provenance::ResolvedParameters>,
 }
 
 impl TimeSeries {
@@ -146,7 +154,7 @@ impl TimeSeries {
         s
     }
 
-    /// Summary numbers; `wall_seconds` is filled by the caller.
+    /// Summary numbers; `wall_seconds`, `provenance` and `parameters` are filled by the caller.
     pub fn summary(&self, scene: &str) -> Summary {
         let last = self.samples.last();
         let mut dp_max: Option<(f64, f64)> = None;
@@ -185,6 +193,8 @@ impl TimeSeries {
             n_l_final: last.and_then(|s| s.n_l),
             n_l_max: n_max,
             wall_seconds: 0.0,
+            provenance: None,
+            parameters: None,
         }
     }
 }
@@ -289,6 +299,18 @@ mod tests {
         let csv = ts.to_csv();
         assert_eq!(csv.lines().count(), 6);
         assert!(csv.lines().nth(4).unwrap().starts_with("30,1.5"));
+    }
+
+    #[test]
+    fn summaries_without_provenance_still_parse() {
+        // a summary.json as written before provenance and parameters were recorded
+        let old = r#"{"scene":"x","steps":4,"t_end":0.5,"delta_p_max":0.1,"t_delta_p_max":0.2,
+            "delta_p_final":0.05,"r0_over_h":null,"r_min_over_h":null,"t_detach":null,"n_l_final":null,
+            "n_l_max":null,"wall_seconds":1.5}"#;
+        let s: Summary = serde_json::from_str(old).unwrap();
+        assert_eq!((s.steps, s.provenance, s.parameters), (4, None, None));
+        let text = serde_json::to_string(&s).unwrap();
+        assert!(!text.contains("provenance"), "absent fields are not written as null: {text}");
     }
 
     #[test]

@@ -81,6 +81,90 @@ impl Provenance {
     }
 }
 
+/// One row of the parameter table in machine-readable form ([`crate::table::ParamRow`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ResolvedParameter {
+    /// Parameter name.
+    pub name: String,
+    /// Symbol.
+    pub symbol: String,
+    /// Value in SI (None if dimensionless only).
+    pub si: Option<f64>,
+    /// SI unit (empty for dimensionless).
+    pub unit: String,
+    /// Value in lattice units (None if not meaningful).
+    pub lattice: Option<f64>,
+    /// Dimensionless group name (None without one).
+    pub group: Option<String>,
+    /// Dimensionless group value.
+    pub group_value: Option<f64>,
+    /// Where the value comes from: the study, derived, an assumption, or the configuration.
+    pub source: String,
+}
+
+/// The resolved parameter set of a run: the grid, the step count and every row of the parameter table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ResolvedParameters {
+    /// Lattice nodes `[nx, ny]`.
+    pub nodes: [usize; 2],
+    /// Steps to `run.t_end`.
+    pub steps: u64,
+    /// The rows of the parameter table, in its order.
+    pub rows: Vec<ResolvedParameter>,
+}
+
+impl ResolvedParameters {
+    /// The machine-readable form of a parameter table.
+    pub fn of(table: &crate::table::ParameterTable) -> Self {
+        Self {
+            nodes: [table.nodes.0, table.nodes.1],
+            steps: table.steps,
+            rows: table
+                .rows
+                .iter()
+                .map(|r| ResolvedParameter {
+                    name: r.name.clone(),
+                    symbol: r.symbol.to_string(),
+                    si: r.si,
+                    unit: r.unit.to_string(),
+                    lattice: r.lattice,
+                    group: r.group.map(|g| g.0.to_string()),
+                    group_value: r.group.map(|g| g.1),
+                    source: r.source.to_string(),
+                })
+                .collect(),
+        }
+    }
+}
+
+impl Provenance {
+    /// The provenance of this build alone (no configuration: `config_hash` is `none`), for outputs that
+    /// gather several runs such as a sweep overview.
+    pub fn of_build() -> Self {
+        Self {
+            code: format!("{} {}", env!("CARGO_PKG_NAME"), env!("CARGO_PKG_VERSION")),
+            git_commit: env!("CAPILLARY_GIT_COMMIT").to_string(),
+            git_dirty: env!("CAPILLARY_GIT_DIRTY").to_string(),
+            config_hash: "none".into(),
+        }
+    }
+
+    /// `key: value` pairs for file metadata (PNG tEXt chunks, VTK field data): `Software`, `Source commit`
+    /// (with ` (dirty)` for a modified tree), `Config hash`.
+    pub fn metadata(&self) -> [(&'static str, String); 3] {
+        let dirty = match self.git_dirty.as_str() {
+            "false" => "",
+            "true" => " (dirty)",
+            _ => " (dirty: unknown)",
+        };
+        [
+            ("Software", self.code.clone()),
+            ("Source commit", format!("{}{dirty}", self.git_commit)),
+            ("Config hash", self.config_hash.clone()),
+        ]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,5 +190,7 @@ mod tests {
         );
         let p = Provenance::of(&a).unwrap();
         assert!(p.line().contains(&p.config_hash) && p.code.starts_with("capillary-cases "));
+        assert_eq!(p.metadata()[2].1, p.config_hash);
+        assert_eq!(Provenance::of_build().git_commit, p.git_commit);
     }
 }

@@ -10,7 +10,7 @@ use crate::error::CasesError;
 use crate::observables::{Summary, TimeSeries};
 use crate::output::atomic::write_atomic;
 use crate::output::plot::ShapeSnapshot;
-use crate::output::vtk::{GridField, ImageGeometry, PvdCollection, write_vti, write_vtp};
+use crate::output::vtk::PvdCollection;
 use crate::output::{RunOutput, SUMMARY_FILE};
 use crate::scene::{BuildOptions, Scene, SceneState};
 use crate::table::ParameterTable;
@@ -158,64 +158,8 @@ fn write_vtk(
     index: usize,
     pvd: &mut PvdCollection,
 ) -> Result<(), CasesError> {
-    let lat = scene.fluid.lattice();
-    let dx = scene.units.dx();
-    let geom = ImageGeometry {
-        nx: lat.nx,
-        ny: lat.ny,
-        spacing: dx,
-        origin: [0.0, 0.0],
-    };
-    // physical fields: velocity [m/s], pressure deviation [Pa] from p_ref, force density in lu
-    let vel: Vec<_> = scene
-        .fluid
-        .velocity()
-        .iter()
-        .map(|u| u * scene.units.velocity_to_physical(1.0))
-        .collect();
-    let p: Vec<f64> = scene
-        .fluid
-        .density()
-        .iter()
-        .map(|r| scene.units.pressure_to_physical((r - 1.0) / 3.0))
-        .collect();
-    let fname = format!("vtk/fluid_{index:05}.vti");
-    write_vti(
-        &out.path(&fname),
-        &geom,
-        &[
-            ("velocity", GridField::Vector(&vel)),
-            ("pressure", GridField::Scalar(&p)),
-            ("density_lu", GridField::Scalar(scene.fluid.density())),
-        ],
-    )?;
-    let t = scene.t_star();
-    pvd.push(t, 0, fname);
-    let outlines: Vec<Vec<Pt2>> = scene
-        .outlines()
-        .iter()
-        .map(|o| {
-            o.iter()
-                .map(|q| Pt2::new(q.x * scene.units.phys_h(), q.y * scene.units.phys_h()))
-                .collect()
-        })
-        .collect();
-    if !outlines.is_empty() {
-        let refs: Vec<&[Pt2]> = outlines.iter().map(|o| o.as_slice()).collect();
-        let bname = format!("vtk/bodies_{index:05}.vtp");
-        write_vtp(&out.path(&bname), &refs)?;
-        pvd.push(t, 1, bname);
-    }
-    pvd.write(&out.path("run.pvd"))
-}
-
-trait PhysH {
-    fn phys_h(&self) -> f64;
-}
-impl PhysH for lbm_core::units::UnitConverter {
-    fn phys_h(&self) -> f64 {
-        self.scales().phys_length
-    }
+    // SI fields on the grid and the bodies, the .pvd time in seconds (output::snapshot)
+    crate::output::snapshot::write_snapshot(scene, out, index, pvd)
 }
 
 /// Runs one case to `run.t_end` (or `opts.max_steps` more steps), writing the run directory.
@@ -230,8 +174,10 @@ pub fn run_case(
     let conv = cfg.validate()?;
     let table = ParameterTable::new(cfg, &conv)?;
     events(RunEvent::Table(table.to_markdown()));
-    let out = RunOutput::new(&opts.out_dir);
+    let provenance = crate::provenance::Provenance::of(cfg)?;
+    let out = RunOutput::new(&opts.out_dir).with_provenance(provenance.clone());
     out.write_config(cfg)?;
+    out.write_provenance()?;
     out.write_table(&table)?;
     let cache = opts.cache_dir.clone().unwrap_or_else(|| {
         opts.out_dir
@@ -345,6 +291,8 @@ pub fn run_case(
     out.write_time_series(&series)?;
     let mut summary = series.summary(&cfg.name);
     summary.wall_seconds = started.elapsed().as_secs_f64();
+    summary.provenance = Some(provenance);
+    summary.parameters = Some(crate::provenance::ResolvedParameters::of(&table));
     if let Some(p) = scene.profile() {
         let tot: f64 = p.iter().map(|x| x.1).sum::<f64>().max(1e-12);
         let mut msg = format!(
@@ -517,8 +465,9 @@ const OVERVIEWS: [OverviewSpec; 4] = [
     ),
 ];
 
-/// Writes the overview of a sweep under `root`: `overview.csv` (one row per case: status, every summary number, and
-/// for a failed case the simulated time `t_stopped` it stopped at and the error)
+/// Writes the overview of a sweep under `root`: `overview.csv` (one row per case: status, every summary number, the
+/// provenance of the run that made it (`code`, `git_commit`, `config_hash`; for a failed case this build's code and
+/// commit), and for a failed case the simulated time `t_stopped` it stopped at and the error)
 /// and one bar chart per observable (`overview_<observable>.png`: δp max, r_min/H, final N_L, detachment time).
 /// Failed cases are listed with their error in the CSV and without a bar in the figures.
 ///
@@ -530,15 +479,25 @@ pub fn write_sweep_overview(
 ) -> Result<(), CasesError> {
     use std::fmt::Write as _;
     let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6e}"));
+    // provenance columns: the code and commit that made each case (a skipped case keeps its own), its config hash
+    let build = crate::provenance::Provenance::of_build();
+    let prov_cols = |p: &crate::provenance::Provenance, hash: &str| {
+        let m = p.metadata();
+        format!("{},{},{hash}", m[0].1, m[1].1).replace('\n', " ")
+    };
     let mut csv = String::from(
-        "case,status,delta_p_max,t_delta_p_max,delta_p_final,r0_over_h,r_min_over_h,t_detach,n_l_final,n_l_max,wall_seconds,t_stopped,error\n",
+        "case,status,delta_p_max,t_delta_p_max,delta_p_final,r0_over_h,r_min_over_h,t_detach,n_l_final,n_l_max,wall_seconds,t_stopped,code,git_commit,config_hash,error\n",
     );
     for (name, o) in results {
         match o {
             CaseOutcome::Done(s) | CaseOutcome::Skipped(s) => {
+                let prov = match &s.provenance {
+                    Some(p) => prov_cols(p, &p.config_hash),
+                    None => ",,".into(),
+                };
                 let _ = writeln!(
                     csv,
-                    "{name},{},{},{},{},{},{},{},{},{},{:.1},,",
+                    "{name},{},{},{},{},{},{},{},{},{},{:.1},,{prov},",
                     if matches!(o, CaseOutcome::Done(_)) {
                         "done"
                     } else {
@@ -561,7 +520,11 @@ pub fn write_sweep_overview(
                     CasesError::Stopped { t_star, .. } => format!("{t_star:.4}"),
                     _ => String::new(),
                 };
-                let _ = writeln!(csv, "{name},failed,,,,,,,,,,{t},{msg}");
+                let _ = writeln!(
+                    csv,
+                    "{name},failed,,,,,,,,,,{t},{},{msg}",
+                    prov_cols(&build, "")
+                );
             }
         }
     }
@@ -580,7 +543,10 @@ pub fn write_sweep_overview(
             label,
             missing,
         )?;
-        crate::output::plot::write_png(&root.join(format!("overview_{stem}.png")), &png)?;
+        crate::output::plot::write_png(
+            &root.join(format!("overview_{stem}.png")),
+            &crate::output::png_with_provenance(&png, Some(&build))?,
+        )?;
     }
     Ok(())
 }

@@ -57,6 +57,7 @@
 pub mod boundary;
 pub mod collision;
 pub mod d2q9;
+pub mod derived;
 mod error;
 mod field;
 pub mod forcing;

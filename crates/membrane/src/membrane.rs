@@ -253,6 +253,30 @@ impl Membrane {
         Ok(())
     }
 
+    /// Edge tensions of the current shape from the stretching models, `T_i = Σ k_e,i (l_i − l₀,i)`
+    /// ([`crate::Stretching::add_tensions`]; 0 without a stretching model), written into `out` (overwrites),
+    /// one value per edge i (vertices i, i + 1) \[force\]. Bending and area models carry no edge tension.
+    ///
+    /// # Errors
+    /// [`MembraneError::LengthMismatch`].
+    pub fn element_tensions_into(&self, out: &mut [f64]) -> Result<()> {
+        let n = self.len();
+        if out.len() != n {
+            return Err(MembraneError::LengthMismatch {
+                name: "out",
+                expected: n,
+                got: out.len(),
+            });
+        }
+        out.iter_mut().for_each(|t| *t = 0.0);
+        for m in &self.models {
+            if let Model::Stretching(s) = m {
+                s.add_tensions(&self.mesh, &self.x, out);
+            }
+        }
+        Ok(())
+    }
+
     fn accumulate_internal(&mut self) {
         self.f_internal.iter_mut().for_each(|f| *f = Vec2::zeros());
         for m in &self.models {

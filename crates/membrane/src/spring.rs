@@ -77,6 +77,18 @@ impl Stretching {
             StiffnessConvention::TensionModulus => self.k_s / l0,
         }
     }
+
+    /// Adds the tension of each edge, `T_i = k_e,i (l_i − l₀,i)` \[force\] (positive when stretched), to
+    /// `out[i]`, at positions `x`. The force of edge i on its vertices is `±T_i t_i` (module doc), so the vertex
+    /// force is `F_v = T_v t_v − T_{v−1} t_{v−1}`. `out` must have one entry per edge (`mesh.len()`).
+    pub fn add_tensions(&self, mesh: &Mesh, x: &[Pt2], out: &mut [f64]) {
+        let n = mesh.len();
+        let l0 = mesh.rest_lengths();
+        for (i, t) in out.iter_mut().enumerate().take(n) {
+            let l = (x[next(i, n)] - x[i]).norm();
+            *t += self.edge_constant(l0[i]) * (l - l0[i]);
+        }
+    }
 }
 
 impl ForceModel for Stretching {

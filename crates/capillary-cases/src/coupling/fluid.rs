@@ -82,6 +82,15 @@ impl Fluid {
     pub fn velocity(&self) -> &[Vec2] {
         each!(self, s => s.velocity())
     }
+    /// Body-force density field F \[lu\] (written by the IBM, read by the next fluid step).
+    pub fn body_force(&self) -> &[Vec2] {
+        each!(self, s => s.body_force())
+    }
+    /// Deviatoric (viscous) stress at node (i, j) \[lu\], from the non-equilibrium populations
+    /// ([`lbm_core::Solver::deviatoric_stress`]).
+    pub fn deviatoric_stress(&self, i: usize, j: usize) -> nalgebra::Matrix2<f64> {
+        each!(self, s => s.deviatoric_stress(i, j))
+    }
     /// Density, velocity and the writable body-force density field, borrowed together (IBM coupling).
     pub fn coupling_fields(&mut self) -> (&[f64], &[Vec2], &mut [Vec2]) {
         each!(self, s => s.coupling_fields())

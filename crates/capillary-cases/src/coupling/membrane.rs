@@ -224,8 +224,14 @@ impl MembraneBody {
                     }
                 }
                 MembraneVelocity::Vertex => {
-                    for (v, x) in self.scratch_x.iter_mut().enumerate() {
-                        *x += velocity_clamped(kernel, grid, v, *x)? * h;
+                    for (v, (x, u)) in self
+                        .scratch_x
+                        .iter_mut()
+                        .zip(self.u_vertices.iter_mut())
+                        .enumerate()
+                    {
+                        *u = velocity_clamped(kernel, grid, v, *x)?;
+                        *x += *u * h;
                     }
                 }
             }
@@ -239,6 +245,26 @@ impl MembraneBody {
     /// Vertex positions \[lu\].
     pub fn vertices(&self) -> &[Pt2] {
         self.membrane.positions()
+    }
+
+    /// Vertex velocities of the last step \[lu\]: with the explicit coupling the velocity the vertices were moved
+    /// with ([`MembraneVelocity`]; of the last sub-step), with the seed's direct forcing the membrane's own
+    /// backward-difference velocity ([`membrane::Membrane::velocities`]). Zero before the first step.
+    pub fn vertex_velocities(&self) -> &[Vec2] {
+        match self.coupling {
+            MembraneCoupling::ExplicitForce => &self.u_vertices,
+            MembraneCoupling::SeedDirectForcing => self.membrane.velocities(),
+        }
+    }
+
+    /// Vertex forces of the last step \[lu\]: with the explicit coupling the total force spread to the fluid,
+    /// `F_v = F_internal + F_contact + F_bonds` ([`MembraneBody::collect_forces`]); with the seed's direct forcing
+    /// the internal (elastic) forces only. Zero before the first step.
+    pub fn vertex_forces(&self) -> &[Vec2] {
+        match self.coupling {
+            MembraneCoupling::ExplicitForce => &self.vertex_loads,
+            MembraneCoupling::SeedDirectForcing => self.membrane.internal_forces(),
+        }
     }
 
     /// Current elements (after the last [`MembraneBody::refresh_markers`]).
