@@ -446,7 +446,12 @@ impl<R: RateLaw> BondPopulation<R> {
                 checked_site(l, vertices)?;
             }
         }
-        for ((l, b), o) in self.ligands.iter().zip(&self.state.bonds).zip(out.iter_mut()) {
+        for ((l, b), o) in self
+            .ligands
+            .iter()
+            .zip(&self.state.bonds)
+            .zip(out.iter_mut())
+        {
             *o = match (*b, off) {
                 (BondState::Bound { wall, anchor, .. }, false) => {
                     let w = &substrate.walls[wall];

@@ -257,9 +257,10 @@ fn anchored_bond_resists_sliding_and_wall_normal_bond_does_not() {
 
 #[test]
 fn per_ligand_forces_are_the_bond_law_and_sum_to_the_total() {
-    // two ligands on the base element (fractions ¼, ¾) of a square at y0 = 20, one on the top element (out of
-    // range, stays free): each bound ligand carries −σ(y − λ) n = −3·7.5 ŷ, the free one zero
-    let spring = BondSpring::with_half_rest_length(3.0, 25.0).unwrap(); // λ = 12.5
+    // two ligands on the base element (fractions ¼, ¾) of a square at y0 = 20, one on the top element (y = 22,
+    // beyond the capture distance 21: stays free): each bound ligand carries −σ(y − λ) n = −3·9.5 ŷ, the free one
+    // zero
+    let spring = BondSpring::with_half_rest_length(3.0, 21.0).unwrap(); // λ = 10.5
     let wall = Substrate::bottom(0.0).unwrap();
     let v = square(20.0);
     let ligands = vec![
@@ -271,7 +272,7 @@ fn per_ligand_forces_are_the_bond_law_and_sum_to_the_total() {
     assert_eq!(pop.bind_in_range(&v, &wall).unwrap(), 2);
     let mut per = vec![Vec2::new(9.0, 9.0); 3];
     pop.ligand_forces_into(&v, &wall, &mut per).unwrap();
-    let want = Vec2::new(0.0, -3.0 * (20.0 - 12.5));
+    let want = Vec2::new(0.0, -3.0 * (20.0 - 10.5));
     assert_eq!(per[0], want, "bound ligand 0: −σ(y − λ) n");
     assert_eq!(per[1], want, "bound ligand 1");
     assert_eq!(per[2], Vec2::zeros(), "free ligand: no force");

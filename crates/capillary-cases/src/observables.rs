@@ -308,9 +308,12 @@ mod tests {
             "delta_p_final":0.05,"r0_over_h":null,"r_min_over_h":null,"t_detach":null,"n_l_final":null,
             "n_l_max":null,"wall_seconds":1.5}"#;
         let s: Summary = serde_json::from_str(old).unwrap();
-        assert_eq!((s.steps, s.provenance, s.parameters), (4, None, None));
+        assert_eq!((s.steps, &s.provenance, &s.parameters), (4, &None, &None));
         let text = serde_json::to_string(&s).unwrap();
-        assert!(!text.contains("provenance"), "absent fields are not written as null: {text}");
+        assert!(
+            !text.contains("provenance"),
+            "absent fields are not written as null: {text}"
+        );
     }
 
     #[test]

@@ -8,7 +8,8 @@ Checks (each failure is listed; the exit status is 1 if any):
   t_end (t u_max/H, from summary.json) times H/u_max (from summary.json's parameter rows);
 - every .vti/.vtp reads with vtkXMLImageDataReader/vtkXMLPolyDataReader without an error or warning;
 - the fluid files have velocity, pressure, density, force_density, vorticity (1 component) and stress
-  (9 components), all finite; |u| max is within 5 % of u_max (the flow starts as the Poiseuille profile);
+  (9 components), all finite; |u| max is u_max at t = 0 (the flow starts as the Poiseuille profile) and at the
+  inlet (its prescribed profile, 1 %) in every snapshot, and below 1.5 u_max everywhere;
 - field data: TimeValue equals the .pvd timestep, t_star the time in t u_max/H, and the strings Software, Source
   commit and Config hash equal summary.json's provenance;
 - the body files have velocity, force (points) and tension (cells), finite; the number of bodies (distinct
@@ -138,8 +139,14 @@ def main(run):
                 array(pd, "force_density", 3, f)
                 array(pd, "stress", 9, f)
                 if u is not None:
-                    umax = float(np.max(np.hypot(u[:, 0], u[:, 1])))
-                    check(abs(umax - u_max) <= 0.05 * u_max, f"{f}: |u| max {umax} m/s vs u_max {u_max} m/s (5 %)")
+                    speed = np.hypot(u[:, 0], u[:, 1]).reshape(ny, nx)
+                    # the inlet carries the prescribed Poiseuille profile (max u_max), and the flow starts as it
+                    inlet = float(np.max(speed[:, 0]))
+                    check(abs(inlet - u_max) <= 0.01 * u_max, f"{f}: inlet |u| max {inlet} m/s vs u_max {u_max} m/s (1 %)")
+                    if k == 0:
+                        umax = float(np.max(speed))
+                        check(abs(umax - u_max) <= 1e-6 * u_max, f"{f}: |u| max {umax} m/s at t = 0 vs u_max {u_max} m/s")
+                    check(float(np.max(speed)) < 1.5 * u_max, f"{f}: |u| max {np.max(speed)} m/s above 1.5 u_max")
             else:
                 pd, cd = data.GetPointData(), data.GetCellData()
                 if pd.GetArray("bonded") is not None:

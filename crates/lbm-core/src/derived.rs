@@ -7,7 +7,7 @@
 //! coordinate (e.g. a Poiseuille profile, including its wall vorticity `∓4u_max/H`).
 //! Units: `[u]/Δx`, i.e. `1/Δt` in lattice units.
 
-use crate::{LbmError, Lattice, Vec2};
+use crate::{Lattice, LbmError, Vec2};
 
 /// Derivative along one axis at index `k` of `n` samples read through `f`.
 #[inline]
@@ -76,7 +76,11 @@ mod tests {
         let mut w = vec![0.0; lat.len()];
         vorticity_into(&lat, &u, &mut w).unwrap();
         for (k, v) in w.iter().enumerate() {
-            assert!((v - (b - a)).abs() < 1e-14, "node {k}: ω = {v}, analytic {}", b - a);
+            assert!(
+                (v - (b - a)).abs() < 1e-14,
+                "node {k}: ω = {v}, analytic {}",
+                b - a
+            );
         }
     }
 
@@ -100,7 +104,10 @@ mod tests {
             let want = -4.0 * uu * (h - 2.0 * j as f64) / (h * h);
             for i in 0..nx {
                 let got = w[lat.index(i, j)];
-                assert!((got - want).abs() < 1e-15, "({i}, {j}): ω = {got}, analytic {want}");
+                assert!(
+                    (got - want).abs() < 1e-15,
+                    "({i}, {j}): ω = {got}, analytic {want}"
+                );
             }
         }
         assert!(vorticity_into(&lat, &u[..3], &mut w).is_err());

@@ -87,15 +87,29 @@ pub fn png_with_text(png: &[u8], chunks: &[(&str, &str)]) -> Result<Vec<u8>, Cas
     }
     let latin1 = |s: &str| -> Vec<u8> {
         s.chars()
-            .map(|c| if (c as u32) < 256 { c as u32 as u8 } else { b'?' })
+            .map(|c| {
+                if (c as u32) < 256 {
+                    c as u32 as u8
+                } else {
+                    b'?'
+                }
+            })
             .collect()
     };
-    let mut out = Vec::with_capacity(png.len() + chunks.iter().map(|(k, v)| k.len() + v.len() + 13).sum::<usize>());
+    let mut out = Vec::with_capacity(
+        png.len()
+            + chunks
+                .iter()
+                .map(|(k, v)| k.len() + v.len() + 13)
+                .sum::<usize>(),
+    );
     out.extend_from_slice(&png[..ihdr_end]);
     for (k, v) in chunks {
         let key = latin1(k);
         if key.is_empty() || key.len() > 79 || key.contains(&0) {
-            return Err(bad(format!("tEXt keyword {k:?}: 1–79 Latin-1 characters, no NUL")));
+            return Err(bad(format!(
+                "tEXt keyword {k:?}: 1–79 Latin-1 characters, no NUL"
+            )));
         }
         let mut data = key;
         data.push(0);
@@ -299,8 +313,9 @@ mod tests {
 
     #[test]
     fn png_text_chunks_are_read_back_by_the_png_decoder() {
-        let cfg = crate::config::SceneConfig::from_toml_str(crate::DEFAULT_SCENE_TOML, "<embedded>")
-            .unwrap();
+        let cfg =
+            crate::config::SceneConfig::from_toml_str(crate::DEFAULT_SCENE_TOML, "<embedded>")
+                .unwrap();
         let p = Provenance::of(&cfg).unwrap();
         let px = vec![200u8; 3 * 4 * 3];
         let plain = plot::encode_png(&px, 4, 3).unwrap();
@@ -318,7 +333,10 @@ mod tests {
             .map(|t| (t.keyword.clone(), t.text.clone()))
             .collect();
         for (k, v) in p.metadata() {
-            assert!(text.contains(&(k.to_string(), v.clone())), "tEXt {k} = {v} missing: {text:?}");
+            assert!(
+                text.contains(&(k.to_string(), v.clone())),
+                "tEXt {k} = {v} missing: {text:?}"
+            );
         }
         assert!(png_with_text(&tagged[1..], &[("a", "b")]).is_err());
         assert!(png_with_text(&plain, &[("", "b")]).is_err());

@@ -107,8 +107,7 @@ pub fn write_snapshot(
     let dens: Vec<f64> = rho.iter().map(|r| u.density_to_physical(*r)).collect();
     let force: Vec<Vec2> = scaled(scene.fluid.body_force(), sp / dx).collect();
     let mut vort = vec![0.0; n];
-    lbm_core::derived::vorticity_into(&lat, u_lu, &mut vort)
-        .map_err(|e| phys("vorticity", e))?;
+    lbm_core::derived::vorticity_into(&lat, u_lu, &mut vort).map_err(|e| phys("vorticity", e))?;
     let sw = u.rate_to_physical(1.0);
     vort.iter_mut().for_each(|w| *w *= sw);
     let mut stress = Vec::with_capacity(n);
@@ -141,7 +140,10 @@ pub fn write_snapshot(
     pvd.push(time, PART_FLUID, fname);
 
     // ---- bodies
-    let (sf, st) = (u.force_to_physical(1.0), u.force_per_length_to_physical(1.0));
+    let (sf, st) = (
+        u.force_to_physical(1.0),
+        u.force_per_length_to_physical(1.0),
+    );
     let mut pts: Vec<Pt2> = Vec::new();
     let mut body: Vec<i32> = Vec::new();
     let mut v_vel: Vec<Vec2> = Vec::new();

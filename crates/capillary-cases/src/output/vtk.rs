@@ -95,8 +95,12 @@ impl Values<'_> {
                     f(out, x);
                 }
             }),
-            Values::Int32(v) => v.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
-            Values::Int64(v) => v.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            Values::Int32(v) => v
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            Values::Int64(v) => v
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
             Values::UInt8(v) => out.extend_from_slice(v),
         }
     }
@@ -228,7 +232,8 @@ impl Appended {
     fn finish(self) -> Vec<u8> {
         let tail = "\n  </AppendedData>\n</VTKFile>\n";
         let head = "  <AppendedData encoding=\"raw\">\n   _";
-        let mut out = Vec::with_capacity(self.xml.len() + head.len() + self.data.len() + tail.len());
+        let mut out =
+            Vec::with_capacity(self.xml.len() + head.len() + self.data.len() + tail.len());
         out.extend_from_slice(self.xml.as_bytes());
         out.extend_from_slice(head.as_bytes());
         out.extend_from_slice(&self.data);
@@ -276,8 +281,9 @@ pub fn vti_bytes(
     for a in fields {
         w.array("        ", a);
     }
-    w.xml
-        .push_str("      </PointData>\n      <CellData>\n      </CellData>\n    </Piece>\n  </ImageData>\n");
+    w.xml.push_str(
+        "      </PointData>\n      <CellData>\n      </CellData>\n    </Piece>\n  </ImageData>\n",
+    );
     Ok(w.finish())
 }
 
@@ -364,7 +370,8 @@ pub fn vtp_bytes(
     if let Some(a) = piece.cell_data.iter().find(|a| a.values.len() != nv + nl) {
         return Err(length_error("VTP cell", a.name, a.values.len(), nv + nl));
     }
-    let cell_bytes = |c: Option<&Cells>| c.map_or(0, |c| 16 + 8 * (c.connectivity.len() + c.offsets.len()));
+    let cell_bytes =
+        |c: Option<&Cells>| c.map_or(0, |c| 16 + 8 * (c.connectivity.len() + c.offsets.len()));
     let bytes = data_bytes(piece.point_data)
         + data_bytes(piece.cell_data)
         + 8
@@ -397,7 +404,10 @@ pub fn vtp_bytes(
                 "        ",
                 &Array::new("connectivity", Values::Int64(&c.connectivity)),
             );
-            w.array("        ", &Array::new("offsets", Values::Int64(&c.offsets)));
+            w.array(
+                "        ",
+                &Array::new("offsets", Values::Int64(&c.offsets)),
+            );
             let _ = writeln!(w.xml, "      </{tag}>");
         }
     }
@@ -533,12 +543,17 @@ impl VtkFile {
                 section = tag.clone();
             }
             if tag == "DataArray" {
-                let name = attr(el, "Name").ok_or("DataArray without Name")?.to_string();
+                let name = attr(el, "Name")
+                    .ok_or("DataArray without Name")?
+                    .to_string();
                 let ty = attr(el, "type").ok_or("DataArray without type")?;
-                let nc: usize = attr(el, "NumberOfComponents").map_or(Ok(1), str::parse).map_err(|e| format!("{name}: {e}"))?;
+                let nc: usize = attr(el, "NumberOfComponents")
+                    .map_or(Ok(1), str::parse)
+                    .map_err(|e| format!("{name}: {e}"))?;
                 let format = attr(el, "format").unwrap_or("ascii");
                 let values = if format == "appended" {
-                    let data = data.ok_or_else(|| format!("{name}: appended without AppendedData"))?;
+                    let data =
+                        data.ok_or_else(|| format!("{name}: appended without AppendedData"))?;
                     let off: usize = attr(el, "offset")
                         .ok_or_else(|| format!("{name}: no offset"))?
                         .parse()
@@ -582,7 +597,11 @@ impl VtkFile {
     /// A string field-data entry (its bytes up to the terminating 0).
     pub fn text(&self, name: &str) -> Option<String> {
         let v = self.array("FieldData", name)?;
-        let bytes: Vec<u8> = v.iter().take_while(|b| **b != 0.0).map(|b| *b as u8).collect();
+        let bytes: Vec<u8> = v
+            .iter()
+            .take_while(|b| **b != 0.0)
+            .map(|b| *b as u8)
+            .collect();
         String::from_utf8(bytes).ok()
     }
 
@@ -656,27 +675,44 @@ mod tests {
         assert_eq!(
             bytes.len(),
             VtkFile::parse(&bytes).unwrap().header.len()
-                + "  <AppendedData encoding=\"raw\">\n   _".len()
+                + "<AppendedData encoding=\"raw\">\n   _".len()
                 + 3 * 8
                 + 8 * nx * ny * (1 + 3 + 9)
                 + "\n  </AppendedData>\n</VTKFile>\n".len(),
             "8 bytes per value plus a UInt64 count per array"
         );
         let f = VtkFile::parse(&bytes).unwrap();
-        assert_eq!(f.attribute("ImageData", "WholeExtent").unwrap(), "0 4 0 2 0 0");
-        assert_eq!(f.array("PointData", "density").unwrap(), &rho[..], "Float64 bitwise");
+        assert_eq!(
+            f.attribute("ImageData", "WholeExtent").unwrap(),
+            "0 4 0 2 0 0"
+        );
+        assert_eq!(
+            f.array("PointData", "density").unwrap(),
+            &rho[..],
+            "Float64 bitwise"
+        );
         let v = f.array("PointData", "velocity").unwrap();
         assert_eq!(v.len(), 3 * nx * ny);
         for (k, w) in u.iter().enumerate() {
             assert_eq!(&v[3 * k..3 * k + 3], &[w.x, w.y, 0.0]);
         }
         let t = f.array("PointData", "stress").unwrap();
-        assert_eq!(&t[9..18], &[1.0, -1.5, 0.0, -1.5, 1e-300, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(
+            &t[9..18],
+            &[1.0, -1.5, 0.0, -1.5, 1e-300, 0.0, 0.0, 0.0, 0.0]
+        );
         assert_eq!(f.array("FieldData", "TimeValue").unwrap(), &[1.25e-3]);
         assert_eq!(f.text("Software").unwrap(), "capillary-cases 0.1.0 <&>");
         assert!(!f.header.contains("-- with"), "no `--` inside the comment");
         assert!(
-            write_vti(&path, &geom, &[Array::new("bad", Values::Scalar(&rho[..3]))], &[], None).is_err()
+            write_vti(
+                &path,
+                &geom,
+                &[Array::new("bad", Values::Scalar(&rho[..3]))],
+                &[],
+                None
+            )
+            .is_err()
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }
@@ -699,7 +735,10 @@ mod tests {
             points: &pts,
             verts: Some(&verts),
             lines: Some(&lines),
-            point_data: &[Array::new("body", Values::Int32(&body)), Array::new("bonded", Values::UInt8(&flag))],
+            point_data: &[
+                Array::new("body", Values::Int32(&body)),
+                Array::new("bonded", Values::UInt8(&flag)),
+            ],
             cell_data: &[Array::new("tension", Values::Scalar(&tension))],
         };
         let b = vtp_bytes(&piece, &[], None).unwrap();
@@ -707,12 +746,21 @@ mod tests {
         assert_eq!(f.attribute("Piece", "NumberOfPoints").unwrap(), "4");
         assert_eq!(f.attribute("Piece", "NumberOfLines").unwrap(), "3");
         assert_eq!(f.attribute("Piece", "NumberOfVerts").unwrap(), "1");
-        assert_eq!(&f.array("Points", "Points").unwrap()[9..12], &[5.0, 5.0, 0.0]);
-        assert_eq!(f.array("Lines", "connectivity").unwrap(), &[0.0, 1.0, 1.0, 2.0, 2.0, 0.0]);
+        assert_eq!(
+            &f.array("Points", "Points").unwrap()[9..12],
+            &[5.0, 5.0, 0.0]
+        );
+        assert_eq!(
+            f.array("Lines", "connectivity").unwrap(),
+            &[0.0, 1.0, 1.0, 2.0, 2.0, 0.0]
+        );
         assert_eq!(f.array("Lines", "offsets").unwrap(), &[2.0, 4.0, 6.0]);
         assert_eq!(f.array("Verts", "connectivity").unwrap(), &[3.0]);
         assert_eq!(f.array("PointData", "body").unwrap(), &[0.0, 0.0, 0.0, 1.0]);
-        assert_eq!(f.array("PointData", "bonded").unwrap(), &[1.0, 0.0, 1.0, 0.0]);
+        assert_eq!(
+            f.array("PointData", "bonded").unwrap(),
+            &[1.0, 0.0, 1.0, 0.0]
+        );
         assert_eq!(f.array("CellData", "tension").unwrap(), &tension);
         let short = PolyPiece {
             cell_data: &[Array::new("tension", Values::Scalar(&tension[..3]))],
