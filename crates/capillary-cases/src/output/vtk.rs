@@ -620,7 +620,7 @@ fn decode(ty: &str, raw: &[u8]) -> Option<Vec<f64>> {
         "UInt8" => 1,
         _ => return None,
     };
-    if raw.len() % width != 0 {
+    if !raw.len().is_multiple_of(width) {
         return None;
     }
     Some(
