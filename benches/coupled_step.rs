@@ -1,7 +1,7 @@
 //! Cost of one coupled step: a scene without bodies against lbm-core's own step on the same lattice,
 //! and the study's default scene (cell over an adhering particle).
 //!
-//! `cargo bench -p capillary --bench coupled_step`. A scene builds only what it needs (no IBM, no
+//! `cargo bench -p capillary-sim --bench coupled_step`. A scene builds only what it needs (no IBM, no
 //! kinetics in a plain channel), so `scene/channel_poiseuille` should match `lbm_core/same_lattice`.
 
 use capillary::capillary_cases::scene::{BuildOptions, Scene};

@@ -52,7 +52,7 @@ fn draw_err(e: impl std::fmt::Display) -> String {
 }
 
 fn draw_map(m: &Map) -> Result<Vec<u8>, String> {
-    static FONT: &[u8] = include_bytes!("../crates/capillary-cases/assets/DejaVuSans.ttf");
+    use capillary::capillary_cases::output::plot::FONT;
     // registering twice is harmless (the same bytes under the same name)
     plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
         .map_err(|_| "font registration failed".to_string())?;

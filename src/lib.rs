@@ -16,6 +16,7 @@
 //! | [`adhesion_kinetics`] | stochastic, force-dependent ligand–receptor bonds |
 //! | [`rigid_body`] | 2D rigid carriers: free, fixed or prescribed |
 //! | [`capillary_cases`] | the study's scenes: coupling, configs in physical units, observables, output |
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod atlas;
 

@@ -222,6 +222,7 @@ fn cmd_run(
                 next_tenth = p.step * 10 / p.total.max(1) + 1;
             }
         }
+        _ => {}
     };
     let summary = run_case(&cfg, &opts, &mut on_event)?;
     bar.finish_and_clear();

@@ -134,6 +134,9 @@ fn with_collision<C: Collision>(
         KernelKind::MlsCubicSpline => run_with(c, MlsCubic::default(), s, m),
         KernelKind::Roma3 => run_with(c, Roma3, s, m),
         KernelKind::Peskin4 => run_with(c, Peskin4, s, m),
+        k => Err(AtlasError::Physics(format!(
+            "kernel {k:?} is not in the atlas"
+        ))),
     }
 }
 
@@ -259,6 +262,11 @@ fn run_with<C: Collision, K: Kernel>(
     let (cd, cl) = match method {
         LoadMethod::Probe => (o.cd_probe, o.cl_probe),
         LoadMethod::Reaction => (o.cd_reaction, o.cl_reaction),
+        m => {
+            return Err(AtlasError::Physics(format!(
+                "load method {m:?} is not in the atlas"
+            )));
+        }
     };
     let rec = Record::new(
         "schafer_turek",

@@ -594,6 +594,7 @@ fn cylinder_atlas(
                 match m {
                     LoadMethod::Probe => "probe".into(),
                     LoadMethod::Reaction => "reaction".into(),
+                    other => format!("{other:?}"),
                 },
                 (base, m),
             ));
@@ -795,6 +796,7 @@ fn cylinder_primary(mut r: Record, m: cylinder::LoadMethod) -> Record {
     let (cd, cl) = match m {
         cylinder::LoadMethod::Probe => (r.get("cd_probe"), r.get("cl_probe")),
         cylinder::LoadMethod::Reaction => (r.get("cd_reaction"), r.get("cl_reaction")),
+        _ => (None, None),
     };
     if let (Some(cd), Some(cl)) = (cd, cl) {
         r.error = (cd - cylinder::CD_REF).abs() / cylinder::CD_REF;
@@ -806,6 +808,7 @@ fn cylinder_primary(mut r: Record, m: cylinder::LoadMethod) -> Record {
         r.metric = match m {
             cylinder::LoadMethod::Probe => "cd_rel_err(probe)".into(),
             cylinder::LoadMethod::Reaction => "cd_rel_err(reaction)".into(),
+            other => format!("cd_rel_err({other:?})"),
         };
     }
     r

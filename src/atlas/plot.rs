@@ -4,10 +4,10 @@
 //! PNG style, crates/capillary-cases/src/output/plot.rs).
 
 use super::{AtlasError, Problem, Record};
+use capillary_cases::output::plot::FONT;
 use plotters::prelude::*;
 use std::sync::OnceLock;
 
-static FONT: &[u8] = include_bytes!("../../crates/capillary-cases/assets/DejaVuSans.ttf");
 static FONT_OK: OnceLock<bool> = OnceLock::new();
 
 fn ensure_font() -> Result<(), AtlasError> {

@@ -10,6 +10,7 @@ use thiserror::Error;
 /// When an error is returned by [`crate::BondPopulation::update`], the population is left exactly as it was
 /// before the call (decisions are computed first and committed only when the whole step is valid).
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum AdhesionError {
     /// A parameter is negative, zero where it must be positive, or not finite.
     #[error("invalid parameter {name} = {value}: must be {limit}")]

@@ -65,6 +65,7 @@
 //! # Features
 //! - `serde`: `Serialize`/`Deserialize` on parameters, walls, ligands, modes, events and [`PopulationState`]
 //!   (and `nalgebra/serde-serialize`).
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod error;
 pub mod events;

@@ -69,6 +69,7 @@ impl Ligand {
 /// How [`ligands_from_density`] picks the ligand-bearing elements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum LigandPattern {
     /// Deterministic, evenly spread (the default): the `k`-th candidate element (k = 0, 1, …, in the order
     /// given) carries a ligand iff `⌊(k + 1) ρ_L⌋ > ⌊k ρ_L⌋`. This gives exactly `⌊n ρ_L⌋` ligands out of

@@ -55,6 +55,7 @@ impl Default for KineticsOptions {
 /// Geometry of a bond between a ligand site `x_l` and the wall.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum BondGeometry {
     /// The study's eq. 13 (physics.md §6.4): length `y = (x_l − o)·n`, the site's gap to the wall, and force
     /// `F = −σ(y − λ) n` along the wall normal. A bond then resists only wall-normal motion: a bonded body can

@@ -234,6 +234,7 @@ impl RateLaw for ConstantRates {
 /// static dispatch by `match`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum RateModel {
     /// [`Dembo`] spring model.
     Dembo(Dembo),

@@ -251,6 +251,7 @@ fn anchored_bond_resists_sliding_and_wall_normal_bond_does_not() {
                 );
                 assert!(f.x < 0.0, "the anchored bond pulls the body back upstream");
             }
+            _ => unreachable!("only the two geometries above are iterated"),
         }
     }
 }

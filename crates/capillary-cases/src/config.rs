@@ -23,6 +23,7 @@ use serde::{Deserialize, Serialize};
 /// Which registered scene builds the run (see [`crate::scenes::SCENES`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum SceneKind {
     /// Plain Poiseuille channel, no bodies (no IBM).
     ChannelPoiseuille,
@@ -182,6 +183,7 @@ impl Default for RunConfig {
 /// Cell shape (physics.md §1.1, §8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum CellShape {
     /// Circle of diameter `phys_diameter`.
     Circular,
@@ -367,6 +369,7 @@ impl Default for CellConfig {
 /// Particle outline (physics.md §1.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum ParticleShape {
     /// Rectangle of base `b` and height `h = aspect_ratio·b`.
     Rectangle,
@@ -377,6 +380,7 @@ pub enum ParticleShape {
 /// How the particle moves (physics.md §6.3, §7.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum ParticleMechanics {
     /// Immobile rigid body on the wall (σ = ∞, Ca = 0): no bond kinetics, `N_L ≡ 1` \[assumption, §7.2\].
     Fixed,
@@ -389,6 +393,7 @@ pub enum ParticleMechanics {
 /// Bending law of a soft particle (physics.md §6.1, §10.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum BendingLaw {
     /// The study's law, `k_b` a force (not an energy gradient).
     Seed,
@@ -505,6 +510,7 @@ impl ParticleConfig {
 /// Bond geometry (`adhesion.bond_geometry`, physics.md §6.4); see [`AdhesionConfig::bond_geometry`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum BondGeometryKind {
     /// Spring from the receptor anchored at formation to the ligand.
     Anchored,
@@ -516,6 +522,7 @@ pub enum BondGeometryKind {
 /// Bond-rate law (physics.md §7.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum RateLawKind {
     /// Dembo et al. 1988 spring model (default).
     Dembo,
@@ -595,6 +602,7 @@ impl Default for AdhesionConfig {
 /// folds at 4.64 against running to 5 (so do Roma 3-point and Peskin 4-point). docs/reproduction.md has the matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum KernelKind {
     /// MLS, linear basis, exponential weight exp[−(r/0.3)²], support 1.5Δx (physics.md §5.2's reading of the
     /// study's; the default until the drift above was measured).
@@ -631,6 +639,7 @@ impl KernelKind {
 /// How the hydrodynamic load on a rigid particle is measured (`ibm.load_method`), physics.md §5.6.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum LoadMethod {
     /// Pressure and viscous traction sampled by MLS at a probe `probe_distance` along each element's outward
     /// normal, `F = (−p n + τ·n) l` (the study's, default).
@@ -650,6 +659,7 @@ pub const MIN_DENSITY_RATIO_REACTION: f64 = 4.0;
 /// Spreading coefficient of the immersed boundary (`ibm.spreading`), physics.md §5.5.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum SpreadingKind {
     /// `c_l = ds_l/Δx` (default).
     #[default]
@@ -741,6 +751,7 @@ pub struct ContactConfig {
 /// How a free rigid particle meets the lower wall ([`ContactConfig::rigid_particle_wall`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum RigidWallContact {
     /// Non-penetration constraint at the particle–wall range (no stiffness to resolve).
     Constraint,

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 /// Configuration errors name the offending field (dotted TOML path), its value and the accepted range, so the CLI
 /// can print them verbatim.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum CasesError {
     /// A configuration value lies outside its accepted range.
     #[error("invalid value for `{field}` = {value}: {accepted}")]

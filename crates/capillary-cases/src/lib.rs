@@ -29,7 +29,11 @@
 //!
 //! ## Features
 //!
-//! - `parallel`: forwards to `lbm-core/parallel` and `ibm-mls/parallel`.
+//! - `plots` (off by default; the `capillary` program turns it on): the PNG figures (`timeseries.png`,
+//!   `shapes.png`, the sweep overviews), drawn with plotters and the bundled DejaVu Sans (`assets/`, with its
+//!   licence). Without it everything else is built and written as usual (tables, time series, summary, VTK,
+//!   checkpoints) and the figures are skipped, whatever `output.png` says; `output::plot` is absent.
+//! - The fluid kernel always has lbm-core's `parallel` feature (`Threads::Rayon`); sweeps run cases in parallel.
 //!
 //! ## Example
 //!
@@ -41,6 +45,7 @@
 //! assert!(table.to_markdown().contains("Ca = ρνu_max/k_s"));
 //! assert!(table.stability.iter().all(|s| s.ok()));
 //! ```
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod config;
 pub mod coupling;

@@ -9,6 +9,7 @@ use crate::config::{CellShape, SceneConfig, SceneKind};
 use crate::error::CasesError;
 use crate::observables::{Summary, TimeSeries};
 use crate::output::atomic::write_atomic;
+#[cfg(feature = "plots")]
 use crate::output::plot::ShapeSnapshot;
 use crate::output::vtk::{GridField, ImageGeometry, PvdCollection, write_vti, write_vtp};
 use crate::output::{RunOutput, SUMMARY_FILE};
@@ -58,6 +59,7 @@ pub struct Progress {
 
 /// What a run reports through its callback.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum RunEvent {
     /// The parameter table (print it).
     Table(String),
@@ -230,6 +232,12 @@ pub fn run_case(
     let conv = cfg.validate()?;
     let table = ParameterTable::new(cfg, &conv)?;
     events(RunEvent::Table(table.to_markdown()));
+    #[cfg(not(feature = "plots"))]
+    if cfg.output.png {
+        events(RunEvent::Message(
+            "figures skipped: capillary-cases was built without its `plots` feature".into(),
+        ));
+    }
     let out = RunOutput::new(&opts.out_dir);
     out.write_config(cfg)?;
     out.write_table(&table)?;
@@ -301,6 +309,7 @@ pub fn run_case(
             let (step, t_star) = (scene.steps(), scene.t_star());
             snapshots.push((t_star, to_pairs(&scene.outlines())));
             let _ = out.write_time_series(&series);
+            #[cfg(feature = "plots")]
             if cfg.output.png {
                 let _ = write_shapes(&out, cfg, &snapshots, "shapes up to the failure");
             }
@@ -370,6 +379,7 @@ pub fn run_case(
         write_checkpoint(&out, &scene, &series, &pvd, &snapshots)?;
         return Ok(summary);
     }
+    #[cfg(feature = "plots")]
     if cfg.output.png {
         out.write_time_series_png(&series, &format!("{} — time series", cfg.name))?;
         write_shapes(&out, cfg, &snapshots, "shapes")?;
@@ -380,6 +390,7 @@ pub fn run_case(
 }
 
 /// Draws `shapes.png` from the outline snapshots (nothing for a scene without bodies).
+#[cfg(feature = "plots")]
 fn write_shapes(
     out: &RunOutput,
     cfg: &SceneConfig,
@@ -483,6 +494,7 @@ pub fn run_sweep(
 
 /// Observables drawn across a sweep by [`write_sweep_overview`]: file stem, axis label, summary getter, and what a
 /// missing value means.
+#[cfg(feature = "plots")]
 type OverviewSpec = (
     &'static str,
     &'static str,
@@ -490,6 +502,7 @@ type OverviewSpec = (
     &'static str,
 );
 
+#[cfg(feature = "plots")]
 const OVERVIEWS: [OverviewSpec; 4] = [
     (
         "delta_p_max",
@@ -519,7 +532,7 @@ const OVERVIEWS: [OverviewSpec; 4] = [
 
 /// Writes the overview of a sweep under `root`: `overview.csv` (one row per case: status, every summary number, and
 /// for a failed case the simulated time `t_stopped` it stopped at and the error)
-/// and one bar chart per observable (`overview_<observable>.png`: δp max, r_min/H, final N_L, detachment time).
+/// and, with the `plots` feature, one bar chart per observable (`overview_<observable>.png`: δp max, r_min/H, final N_L, detachment time).
 /// Failed cases are listed with their error in the CSV and without a bar in the figures.
 ///
 /// # Errors
@@ -566,6 +579,7 @@ pub fn write_sweep_overview(
         }
     }
     write_atomic(&root.join("overview.csv"), csv.as_bytes())?;
+    #[cfg(feature = "plots")]
     for (stem, label, get, missing) in OVERVIEWS {
         let bars: Vec<crate::output::plot::OverviewBar> = results
             .iter()

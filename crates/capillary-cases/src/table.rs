@@ -894,6 +894,7 @@ impl ParameterTable {
                     let truncation = match cfg.contact.particle_wall_truncation {
                         membrane::Truncation::Hard => "hard: the force jumps by it",
                         membrane::Truncation::ForceShifted => "force_shifted: subtracted, no jump",
+                        _ => "a truncation this table does not describe (membrane::Truncation)",
                     };
                     rows.push(row(
                         format!(

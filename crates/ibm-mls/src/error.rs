@@ -3,6 +3,7 @@
 /// Every failure of `ibm-mls`: bad input (sizes, positions, parameters) or a numerical breakdown (an ill-conditioned
 /// MLS moment matrix, a singular ε system). No public function panics or returns NaN on bad input.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum IbmError {
     /// A grid axis is too short for the kernel's support (the support would wrap onto itself or leave the domain).
     #[error("grid axis {axis} has {len} nodes; the {kernel} kernel needs at least {min}")]

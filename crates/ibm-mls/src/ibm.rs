@@ -9,6 +9,7 @@ use crate::{
 /// How marker forces are spread to the grid (physics.md §5.5; choice §10.4).
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Spreading {
     /// Vanella–Balaras / de Tullio: f_k += c_l φ_k(X_l) F_l with c_l = ds_l/Δx (melt_IBM `cfac = sur*h/celvol`).
     /// Exactly the transpose of interpolation scaled by c_l.
@@ -27,6 +28,7 @@ pub enum Spreading {
 /// With Guo forcing the reported velocity is u = (Σ f_i e_i + F/2)/ρ (lbm-core).
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum DirectForcingScheme {
     /// γ = 2, the workspace default (physics.md §5.4, last paragraph \[derived\]). Pass as `GridView::u` the
     /// velocity of the current populations with the force already in the field at entry (for lbm-core: fill the

@@ -46,7 +46,6 @@
 //!
 //! ## Features
 //! - `serde`: `Serialize`/`Deserialize` on parameters and small value types (forwards `nalgebra/serde-serialize`).
-//! - `parallel`: reserved (declares the optional rayon dependency); marker loops are serial in this version.
 //!
 //! ## Example
 //! ```
@@ -66,6 +65,7 @@
 //! assert!(drag.x > 0.0);
 //! # Ok::<(), ibm_mls::IbmError>(())
 //! ```
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 mod body;
 mod epsilon;

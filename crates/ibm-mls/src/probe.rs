@@ -78,6 +78,7 @@ fn sample_with(st: &Stencil, g: &StencilGradient, grid: &GridView<'_>) -> FieldS
 /// Over which surface the probe tractions are integrated ([`probe_loads_into`]).
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum ProbeIntegration {
     /// The study's rule (seed eqs. 14–15; physics.md §5.6): the traction sampled at the probe is taken as the wall
     /// traction and multiplied by the element length, F_l = (−p n + τ·n)(X_p) l_l. Its error is first order in h/R

@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// What can go wrong when building or stepping a [`Solver`](crate::Solver).
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum LbmError {
     /// The relaxation time is at or below ½ (negative viscosity) or above the measured stable range.
     #[error("relaxation time tau = {tau} is outside the accepted range ({min}, {max}]")]

@@ -53,6 +53,7 @@
 //!   argument; without the feature only [`Threads::Serial`] exists.
 //! * `serde` — `Serialize`/`Deserialize` on [`SolverState`], [`PdfField`], [`Lattice`], the
 //!   collision operators and the unit converter, for checkpoints.
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod boundary;
 pub mod collision;

@@ -3,6 +3,7 @@
 /// How the cell loops run. Results are bitwise identical either way (each node's arithmetic is
 /// the same; only the order in which rows are visited differs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Threads {
     /// One thread.
     Serial,

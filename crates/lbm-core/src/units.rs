@@ -63,6 +63,7 @@ const CS: f64 = 0.577_350_269_189_625_8;
 
 /// Errors of the unit conversion; each names the parameter, its value and the accepted range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum UnitsError {
     /// An input must be finite and strictly positive.
     #[error("{name} = {value}: must be finite and > 0")]
@@ -138,6 +139,7 @@ impl PhysicalScales {
 /// How the lattice viscosity and velocity are chosen (physics.md §2.1; see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum LatticeChoice {
     /// Given relaxation time `τ`; the simulated Reynolds number equals the physical one.
     Tau {

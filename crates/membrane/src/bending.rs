@@ -31,6 +31,7 @@ use crate::{Pt2, Vec2};
 /// Weights distributing the study's bending reaction to the two neighbours of a vertex.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum BendingWeights {
     /// The seed's corrected weights: left neighbour l_left/(l_left + l_right), right l_right/(l_left + l_right).
     /// Force-conserving; torque-free only where l_left = l_right.

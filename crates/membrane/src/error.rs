@@ -7,6 +7,7 @@ use thiserror::Error;
 
 /// Errors returned by the membrane crate (degenerate geometry, invalid parameters, unstable or diverging runs).
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum MembraneError {
     /// A closed chain needs at least three vertices.
     #[error("a closed chain needs at least {min} vertices, got {n}")]

@@ -36,6 +36,7 @@ pub trait ForceModel: Send + Sync + std::fmt::Debug {
 /// Dispatch is one `match` per model per evaluation, the loop over vertices is inside each model.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Model {
     /// Edge stretching, physics.md §6.1.
     Stretching(Stretching),

@@ -33,6 +33,7 @@ pub const AUTO_SUBSTEP_TARGET: f64 = 0.5;
 /// What to do when the stability number is at or beyond the limit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum StabilityPolicy {
     /// Return [`MembraneError::StabilityLimitExceeded`] (default).
     #[default]

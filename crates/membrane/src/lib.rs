@@ -57,6 +57,7 @@
 //! println!("delta p = {:e}", cell.diagnostics().stretch_ratio);
 //! # Ok::<(), membrane::MembraneError>(())
 //! ```
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod area;
 pub mod bending;

@@ -33,6 +33,7 @@ pub const MIN_CONTACT_DISTANCE: f64 = 1e-9;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Truncation {
     /// The literal law for d < d_c, zero beyond (force jumps by F(d_c) at the cut-off).
     #[default]

@@ -163,6 +163,7 @@ pub fn ellipse(center: Pt2, a: f64, b: f64, spacing: f64) -> Result<Vec<Pt2>> {
 /// Thickness option of the biconcave section.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum BiconcaveThickness {
     /// The literal Pozrikidis form (physics.md §8.1): reduced area 0.4610.
     #[default]

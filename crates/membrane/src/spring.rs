@@ -22,6 +22,7 @@ use crate::{Pt2, Vec2};
 ///   fixed K_s. Both conventions coincide when every l₀ = 1 (one lattice spacing).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum StiffnessConvention {
     /// k_e = k_s (study's literal law).
     #[default]

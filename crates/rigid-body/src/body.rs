@@ -12,6 +12,7 @@ use crate::{Iso2, Pt2, Vec2};
 /// the kind was set) and the body time `t` elapsed since then.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Trajectory {
     /// Uniform translation and rotation: `c = c₀ + v t`, `θ = θ₀ + ω t` (towed or spinning cylinder).
     Steady {
@@ -78,6 +79,7 @@ impl Trajectory {
 /// How a body moves.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum BodyKind {
     /// Moves under its accumulated loads with the chosen [`Integrator`] (the study's rigid particle, Ca = 0).
     #[default]

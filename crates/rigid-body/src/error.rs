@@ -5,6 +5,7 @@
 
 /// Everything that can go wrong when building, loading or integrating a [`crate::RigidBody2`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum RigidBodyError {
     /// A scalar parameter (radius, side, spacing, density, time step, …) is outside its accepted range.
     #[error("invalid parameter `{name}` = {value}: must be {limit}")]

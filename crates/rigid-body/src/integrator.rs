@@ -34,6 +34,7 @@ use crate::error::{Result, RigidBodyError, positive};
 /// Time-integration scheme of a free body.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Integrator {
     /// Second-order BDF update of physics.md §6.3 with a BDF1 start-up (module doc).
     #[default]
@@ -46,6 +47,7 @@ pub enum Integrator {
 /// [`Integrator::SymplecticEuler`] always uses the load as given.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum LoadExtrapolation {
     /// The load is the new-level value `u̇(t)` of seed eq. 19: `a* = a`.
     #[default]
@@ -71,6 +73,7 @@ pub enum LoadExtrapolation {
 /// or with the reaction plus [`InternalMomentumRate`]; both reproduce `ω = −γ̇/2` for a neutrally buoyant cylinder.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum InternalFluid {
     /// Loads are the full hydrodynamic load on the outer surface; `m_eff = m`, `I_eff = I` (default).
     #[default]
@@ -102,6 +105,7 @@ pub struct History {
 /// Which update a step actually used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum StepScheme {
     /// BDF1 start-up step of the BDF2 scheme (module doc).
     Bdf1Startup,

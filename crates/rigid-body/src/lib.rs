@@ -88,6 +88,7 @@
 //! assert_eq!(p.velocity(), Vec2::zeros());
 //! # Ok::<(), rigid_body::RigidBodyError>(())
 //! ```
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod body;
 pub mod error;

@@ -38,6 +38,7 @@ pub const MAX_BOUNDARY_VERTICES: usize = 10_000_000;
 /// values is rejected with a typed error rather than producing NaN.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Shape2 {
     /// Disk (circular cylinder per unit depth) of radius `radius` centred at the origin.
     Disk {

@@ -21,6 +21,7 @@ use membrane::Membrane;
 /// How membranes are coupled to the fluid (see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum MembraneCoupling {
     /// Spread elastic + contact + bond forces; advect vertices with the fluid (default).
     #[default]
@@ -36,6 +37,7 @@ pub enum MembraneCoupling {
 /// feels, and never restores, a zigzag displacement of the vertices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum MembraneVelocity {
     /// The adjoint of the force transfer (default since the eighth session): the velocity is interpolated at the
     /// markers and averaged to the vertices, `ẋ_v = ½(u(X_{v−1}) + u(X_v))`. Then the power the markers put into

@@ -15,6 +15,7 @@
 //! Every file is written atomically ([`atomic::write_atomic`]).
 
 pub mod atomic;
+#[cfg(feature = "plots")]
 pub mod plot;
 pub mod vtk;
 
@@ -109,6 +110,7 @@ impl RunOutput {
     ///
     /// # Errors
     /// [`CasesError::Output`] or [`CasesError::Io`].
+    #[cfg(feature = "plots")]
     pub fn write_time_series_png(&self, ts: &TimeSeries, title: &str) -> Result<(), CasesError> {
         plot::write_png(
             &self.path("timeseries.png"),
@@ -120,6 +122,7 @@ impl RunOutput {
     ///
     /// # Errors
     /// [`CasesError::Output`] or [`CasesError::Io`].
+    #[cfg(feature = "plots")]
     pub fn write_shapes_png(
         &self,
         snaps: &[plot::ShapeSnapshot],

@@ -12,7 +12,8 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
 
-static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+/// DejaVu Sans (bundled in `assets/` with its licence, `LICENSE-DejaVu.txt`), for other figure writers too.
+pub static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 static FONT_OK: OnceLock<bool> = OnceLock::new();
 
 fn ensure_font() -> Result<(), CasesError> {

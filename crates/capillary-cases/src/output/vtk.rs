@@ -14,6 +14,7 @@ use std::path::Path;
 
 /// A point-data field on the lattice.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub enum GridField<'a> {
     /// One value per node (flat index `j·nx + i`).
     Scalar(&'a [f64]),
