@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Size check of the packaged crates (run after `cargo package` / `cargo publish --dry-run`).
 
-Reads every `target/package/<name>-<version>.crate` of the workspace's packages, prints its compressed size,
+Reads the newest `target/package/**/<name>-<version>.crate` of the workspace's packages, prints its compressed size,
 file count and largest file, and fails when a crate exceeds MAX_CRATE bytes compressed or ships a file larger
 than MAX_FILE bytes (the bundled font of capillary-cases, ~0.7 MB, is the largest intended file). Needs Python >= 3.11.
 """
@@ -26,10 +26,12 @@ def main() -> int:
     )
     bad = []
     for name in names:
-        crate = ROOT / "target" / "package" / f"{name}-{version}.crate"
-        if not crate.is_file():
-            bad.append(f"{crate.relative_to(ROOT)} missing (run cargo package first)")
+        # `cargo package` leaves them in target/package/, `cargo publish --dry-run` in a subfolder of it
+        found = sorted((ROOT / "target" / "package").rglob(f"{name}-{version}.crate"), key=lambda p: p.stat().st_mtime)
+        if not found:
+            bad.append(f"target/package/**/{name}-{version}.crate missing (run cargo package first)")
             continue
+        crate = found[-1]
         with tarfile.open(crate, "r:gz") as t:
             files = [m for m in t.getmembers() if m.isfile()]
         big = max(files, key=lambda m: m.size)
