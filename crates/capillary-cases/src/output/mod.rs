@@ -25,6 +25,7 @@
 //! `provenance.json` covers it.
 
 pub mod atomic;
+#[cfg(feature = "plots")]
 pub mod plot;
 pub mod snapshot;
 pub mod vtk;
@@ -248,6 +249,7 @@ impl RunOutput {
     ///
     /// # Errors
     /// [`CasesError::Output`] or [`CasesError::Io`].
+    #[cfg(feature = "plots")]
     pub fn write_time_series_png(&self, ts: &TimeSeries, title: &str) -> Result<(), CasesError> {
         plot::write_png(
             &self.path("timeseries.png"),
@@ -259,6 +261,7 @@ impl RunOutput {
     ///
     /// # Errors
     /// [`CasesError::Output`] or [`CasesError::Io`].
+    #[cfg(feature = "plots")]
     pub fn write_shapes_png(
         &self,
         snaps: &[plot::ShapeSnapshot],
@@ -311,6 +314,7 @@ mod tests {
         assert_eq!(crc32(&[b"1234", b"56789"]), 0xcbf4_3926);
     }
 
+    #[cfg(feature = "plots")]
     #[test]
     fn png_text_chunks_are_read_back_by_the_png_decoder() {
         let cfg =

@@ -27,6 +27,7 @@ use std::path::Path;
 
 /// Values of one data array.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub enum Values<'a> {
     /// One Float64 per tuple.
     Scalar(&'a [f64]),
