@@ -1,10 +1,11 @@
 //! `capillary` — command-line front end of the capillary workspace.
 //!
 //! ```text
-//! capillary run [SCENE.toml] [--out DIR] [--resume] [--profile] [--threads serial|rayon]
+//! capillary run [SCENE.toml] [--out DIR] [--resume] [--force] [--dry-run] [--set KEY=VALUE]... [--profile]
+//!               [--threads serial|rayon] [--preset draft|default|fine]
 //! capillary sweep [SWEEP.toml] [--out DIR] [--jobs N]
 //! capillary scenes
-//! capillary info SCENE.toml [--preset draft|default|fine]
+//! capillary info SCENE.toml [--set KEY=VALUE]... [--preset draft|default|fine]
 //! capillary atlas [--problem poiseuille|schafer-turek|scene|all] [--quick] [--out DIR] [--docs] [--from-csv F]
 //! ```
 //!
@@ -19,10 +20,26 @@
 //! place of a file. `sweep` without a file runs the study's matrix under `out/<sweep>/<case>/`, cases in
 //! parallel, skipping finished ones. Invalid input exits with status 2 and a message naming the field, its value
 //! and the accepted range; nothing is written before the configuration is valid.
+//!
+//! `--set KEY=VALUE` (run, info; repeatable) sets a dotted field of the scene TOML before it is parsed, so it is
+//! validated exactly like the file (`--set cell.ca=2e-3 --set run.seed=7`); the value is a TOML value, a bare
+//! word is a string. A key that `--preset` also sets is refused. `run --dry-run` validates and prints what
+//! `info` prints, and writes nothing.
+//!
+//! # Exit codes
+//! | code | meaning |
+//! | --- | --- |
+//! | 0 | success (also when stdout is closed early, e.g. `capillary scenes \| head -1`: printing stops quietly and a run carries on writing its directory) |
+//! | 1 | the run failed (a step diverged, a file could not be written, stdout full) |
+//! | 2 | invalid input: a bad or unknown field or value, a missing/unreadable/non-UTF-8 scene file, a directory, an unknown scene, an unusable checkpoint, an output directory of another configuration; nothing was written |
+//! | 130 | interrupted by SIGINT or SIGTERM: the current step was finished, a checkpoint and the time series written (continue with `--resume`) |
 
 use anyhow::{Context, Result, bail};
+use std::io::Write as _;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use capillary_cases::config::SceneConfig;
-use capillary_cases::run::{CaseOutcome, RunEvent, RunOptions, run_case, run_sweep};
+use capillary_cases::run::{CaseOutcome, RunEvent, RunOptions, run_case};
 use capillary_cases::scenes::{self, SCENES};
 use capillary_cases::sweep::SweepConfig;
 use capillary_cases::table::ParameterTable;
@@ -30,11 +47,33 @@ use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
+/// What `run` writes, and the exit codes (shown by `--help`).
+const OUTPUTS_HELP: &str = "\
+Outputs of `run` (in --out DIR, default out/<scene name>/):
+  config.hash                 hash of the configuration the directory belongs to
+  config.toml                 the validated configuration, as run
+  parameters.md, .csv         the parameter table (also printed to stdout)
+  timeseries.csv              δp, r/H, N_L/N_L,0 against t·u_max/H
+  summary.json                the summary; its presence marks a finished run
+  timeseries.png, shapes.png  figures (output.png)
+  run.pvd, vtk/*.vti, *.vtp   VTK snapshots every run.vtk_every (output.vtk)
+  checkpoint.json             last checkpoint (removed when the run finishes)
+`sweep` writes one such directory per case under out/<sweep name>/<case>/ and
+overview.csv, overview_*.png; pre-relaxed shapes are cached in .cache/.
+
+A directory belongs to one configuration: a run of another configuration is
+refused unless --force (which removes the run outputs first).
+
+Exit codes: 0 success (also when stdout is closed early); 1 the run failed
+(divergence, write error, stdout full); 2 invalid input (nothing written);
+130 interrupted by SIGINT/SIGTERM (checkpoint written: continue with --resume).";
+
 #[derive(Parser, Debug)]
 #[command(
     name = "capillary",
     version,
-    about = "Deformable cells and adhering carriers in a capillary (D2Q9 LBM + MLS IBM)"
+    about = "Deformable cells and adhering carriers in a capillary (D2Q9 LBM + MLS IBM)",
+    after_help = OUTPUTS_HELP
 )]
 struct Cli {
     /// What to do; without a command, `run` with the embedded default scene.
@@ -65,15 +104,26 @@ enum ProblemArg {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Run one scene (default: the embedded cell over a soft adhering particle, h/b = 0.25).
+    #[command(after_help = OUTPUTS_HELP)]
     Run {
         /// Scene TOML file or registered scene name.
         scene: Option<String>,
         /// Output directory (default: out/<scene name>/).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Continue from checkpoint.json in the output directory.
+        /// Continue from checkpoint.json in the output directory (of the same configuration; only run.t_end may
+        /// change). Without a checkpoint the run starts from step 0 and says so; a finished run is left alone.
         #[arg(long)]
         resume: bool,
+        /// Remove the run outputs already in the output directory (of any configuration) before running.
+        #[arg(long)]
+        force: bool,
+        /// Validate and print the parameter table (what `info` prints); write nothing.
+        #[arg(long)]
+        dry_run: bool,
+        /// Set a dotted field of the scene before validation, e.g. `--set cell.ca=2e-3` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         /// Print wall-clock time per stage of the coupled step.
         #[arg(long)]
         profile: bool,
@@ -101,6 +151,9 @@ enum Command {
     Info {
         /// Scene TOML file or registered scene name.
         scene: String,
+        /// Set a dotted field of the scene before validation, e.g. `--set cell.ca=2e-3` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         #[arg(long, value_name = "NAME", long_help = capillary::atlas::presets::PRESETS_HELP)]
         /// Named set of overrides applied before validation: draft, default, fine.
         preset: Option<String>,
@@ -133,25 +186,153 @@ enum Command {
     },
 }
 
-fn load_scene(arg: Option<&str>) -> Result<SceneConfig> {
-    match arg {
-        None => Ok(SceneConfig::from_toml_str(
-            capillary_cases::DEFAULT_SCENE_TOML,
-            "<embedded default scene>",
-        )?),
-        Some(s) => {
-            let p = Path::new(s);
-            if p.is_file() {
-                Ok(SceneConfig::from_toml_file(p)?)
-            } else if let Ok(e) = scenes::find(s) {
-                Ok(e.config()?)
-            } else {
-                bail!(
-                    "`{s}` is neither a readable file nor a registered scene (see `capillary scenes`)"
-                )
-            }
-        }
+/// Invalid input found by the CLI itself (file, scene name, `--set`, `--jobs`): exit code 2.
+#[derive(Debug)]
+struct Invalid(String);
+
+impl std::fmt::Display for Invalid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
     }
+}
+
+impl std::error::Error for Invalid {}
+
+fn invalid(msg: impl Into<String>) -> anyhow::Error {
+    anyhow::Error::new(Invalid(msg.into()))
+}
+
+/// A sweep stopped by SIGINT/SIGTERM: exit code 130.
+#[derive(Debug)]
+struct SweepInterrupted;
+
+impl std::fmt::Display for SweepInterrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(
+            "sweep interrupted: finished cases are kept, running ones checkpointed; rerun the sweep to continue",
+        )
+    }
+}
+
+impl std::error::Error for SweepInterrupted {}
+
+/// Writing to stdout failed with something else than a closed pipe (e.g. a full disk): exit code 1.
+#[derive(Debug)]
+struct StdoutError(std::io::Error);
+
+impl std::fmt::Display for StdoutError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cannot write to stdout: {}", self.0)
+    }
+}
+
+impl std::error::Error for StdoutError {}
+
+/// Set once stdout is closed (broken pipe): printing stops quietly.
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Prints a line to stdout. A closed pipe is not an error (printing stops); any other failure is.
+fn out_line(text: &str) -> Result<()> {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
+    let mut o = std::io::stdout().lock();
+    match writeln!(o, "{text}").and_then(|()| o.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        Err(e) => Err(anyhow::Error::new(StdoutError(e))),
+    }
+}
+
+/// Prints a line to stderr, ignoring failures (a closed stderr must not abort a run).
+fn err_line(text: &str) {
+    let _ = writeln!(std::io::stderr(), "{text}");
+}
+
+/// The TOML text of a scene argument (file or registered name) and its origin for messages.
+fn scene_text(arg: Option<&str>) -> Result<(String, String)> {
+    let Some(s) = arg else {
+        return Ok((
+            capillary_cases::DEFAULT_SCENE_TOML.to_string(),
+            "<embedded default scene>".into(),
+        ));
+    };
+    let p = Path::new(s);
+    if p.is_dir() {
+        return Err(invalid(format!("`{s}` is a directory, not a scene TOML file")));
+    }
+    if p.is_file() {
+        let bytes = std::fs::read(p).map_err(|e| invalid(format!("cannot read `{s}`: {e}")))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|e| invalid(format!("`{s}` is not UTF-8 text ({e})")))?;
+        return Ok((text, p.display().to_string()));
+    }
+    match scenes::find(s) {
+        Ok(e) => Ok((e.toml.to_string(), format!("<embedded {}>", e.name))),
+        Err(_) => Err(invalid(format!(
+            "`{s}` is neither a readable file nor a registered scene (see `capillary scenes`)"
+        ))),
+    }
+}
+
+/// Parses `KEY=VALUE` of `--set`: the value as a TOML value, or a bare word as a string.
+fn parse_set(arg: &str) -> Result<(String, toml::Value)> {
+    let Some((k, v)) = arg.split_once('=') else {
+        return Err(invalid(format!("--set `{arg}`: expected KEY=VALUE")));
+    };
+    let (k, v) = (k.trim(), v.trim());
+    let key_ok = !k.is_empty()
+        && k.split('.').all(|p| {
+            !p.is_empty() && p.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        });
+    if !key_ok {
+        return Err(invalid(format!(
+            "--set `{arg}`: the key must be a dotted field name such as `cell.ca`"
+        )));
+    }
+    let value = match toml::from_str::<toml::Table>(&format!("v = {v}")) {
+        Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(v.into())),
+        Err(_) => toml::Value::String(v.into()),
+    };
+    Ok((k.to_string(), value))
+}
+
+/// Loads a scene, applies `--set` to its TOML before parsing (so it is validated like the file), then `--preset`.
+fn load_scene(arg: Option<&str>, sets: &[String], preset: Option<&str>) -> Result<SceneConfig> {
+    let (text, origin) = scene_text(arg)?;
+    let cfg = if sets.is_empty() {
+        SceneConfig::from_toml_str(&text, &origin)?
+    } else {
+        let mut table: toml::Table = toml::from_str(&text).map_err(|e| {
+            capillary_cases::CasesError::Parse {
+                origin: origin.clone(),
+                message: e.to_string(),
+            }
+        })?;
+        let preset_keys: Vec<String> = preset
+            .and_then(|p| {
+                capillary::atlas::presets::presets()
+                    .into_iter()
+                    .find(|x| x.name == p)
+            })
+            .map(|p| p.overrides.iter().map(|o| o.key.clone()).collect())
+            .unwrap_or_default();
+        for a in sets {
+            let (k, v) = parse_set(a)?;
+            if preset_keys.contains(&k) {
+                return Err(invalid(format!(
+                    "--set `{k}` conflicts with --preset, which sets it too"
+                )));
+            }
+            capillary_cases::sweep::set_field(&mut table, &k, v)?;
+        }
+        let text = toml::to_string(&table).map_err(|e| invalid(format!("--set: {e}")))?;
+        SceneConfig::from_toml_str(&text, &format!("{origin} with --set"))?
+    };
+    with_preset(cfg, preset)
 }
 
 fn with_preset(cfg: SceneConfig, preset: Option<&str>) -> Result<SceneConfig> {
@@ -161,29 +342,58 @@ fn with_preset(cfg: SceneConfig, preset: Option<&str>) -> Result<SceneConfig> {
     })
 }
 
-fn cmd_run(
+/// Options of `capillary run` (the flags of [`Command::Run`]).
+struct RunArgs {
     scene: Option<String>,
     out: Option<PathBuf>,
     resume: bool,
+    force: bool,
+    dry_run: bool,
+    set: Vec<String>,
     profile: bool,
     threads: Option<ThreadsArg>,
     preset: Option<String>,
-) -> Result<()> {
-    let cfg = with_preset(load_scene(scene.as_deref())?, preset.as_deref())?;
+}
+
+/// A flag set by SIGINT/SIGTERM (a second signal exits at once with code 130).
+fn stop_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        // the order matters: the conditional exit sees the flag of an earlier signal
+        let _ = signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag));
+        let _ = signal_hook::flag::register(sig, Arc::clone(&flag));
+    }
+    flag
+}
+
+fn cmd_run(a: RunArgs) -> Result<()> {
+    let cfg = load_scene(a.scene.as_deref(), &a.set, a.preset.as_deref())?;
     // validate before anything touches the disk
-    cfg.validate()?;
-    let out_dir = out.unwrap_or_else(|| Path::new("out").join(&cfg.name));
-    let threads = threads.map(|t| match t {
+    let conv = cfg.validate()?;
+    let table = ParameterTable::new(&cfg, &conv)?;
+    // printed before the run writes anything: a full stdout fails here, cleanly
+    out_line(&table.to_markdown())?;
+    let out_dir = a.out.unwrap_or_else(|| Path::new("out").join(&cfg.name));
+    if a.dry_run {
+        err_line(&format!(
+            "dry run: valid; a run would write to {} (nothing written)",
+            out_dir.display()
+        ));
+        return Ok(());
+    }
+    let threads = a.threads.map(|t| match t {
         ThreadsArg::Serial => lbm_core::Threads::Serial,
         ThreadsArg::Rayon => lbm_core::Threads::Rayon,
     });
     let opts = RunOptions {
         out_dir: out_dir.clone(),
-        resume,
+        resume: a.resume,
         threads,
         cache_dir: None,
         max_steps: None,
-        profile,
+        profile: a.profile,
+        force: a.force,
+        stop: Some(stop_flag()),
     };
     let bar = ProgressBar::new(1);
     bar.set_style(
@@ -197,12 +407,13 @@ fn cmd_run(
     let started = std::time::Instant::now();
     let mut next_tenth = 1u64;
     let mut on_event = |ev: RunEvent| match ev {
-        RunEvent::Table(t) => println!("{t}"),
+        // printed above, before the run started
+        RunEvent::Table(_) => {}
         RunEvent::Message(m) => {
             if tty {
                 bar.println(m)
             } else {
-                eprintln!("{m}")
+                err_line(&m)
             }
         }
         RunEvent::Progress(p) => {
@@ -215,18 +426,20 @@ fn cmd_run(
             if !tty && p.step * 10 >= next_tenth * p.total {
                 let el = started.elapsed().as_secs_f64();
                 let eta = el * (p.total - p.step) as f64 / p.step.max(1) as f64;
-                eprintln!(
+                err_line(&format!(
                     "t·u_max/H = {:.3}/{} (step {}/{}), elapsed {el:.0} s, ETA {eta:.0} s",
                     p.t_star, p.t_end, p.step, p.total
-                );
+                ));
                 next_tenth = p.step * 10 / p.total.max(1) + 1;
             }
         }
     };
-    let summary = run_case(&cfg, &opts, &mut on_event)?;
+    let summary = run_case(&cfg, &opts, &mut on_event);
     bar.finish_and_clear();
-    println!("{}", serde_json::to_string_pretty(&summary)?);
-    println!("output written to {}", out_dir.display());
+    let summary = summary?;
+    // a full stdout after the run is reported (exit 1); the outputs are complete on disk
+    out_line(&serde_json::to_string_pretty(&summary)?)?;
+    out_line(&format!("output written to {}", out_dir.display()))?;
     Ok(())
 }
 
@@ -234,8 +447,8 @@ fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) 
     let (sc, dir) = match &sweep {
         None => (SweepConfig::study()?, None),
         Some(p) => {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            let (text, _) = scene_text(Some(&p.display().to_string()))
+                .map_err(|e| invalid(format!("sweep file: {e}")))?;
             (
                 SweepConfig::from_toml_str(&text, &p.display().to_string())?,
                 p.parent().map(Path::to_path_buf),
@@ -245,16 +458,19 @@ fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) 
     // expand and validate every case before running any
     let cases = sc.expand(dir.as_deref())?;
     let root = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
+    if jobs == Some(0) {
+        return Err(invalid("--jobs 0: give at least 1 case at a time"));
+    }
     let jobs = jobs
         .or(sc.parallel_cases)
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    println!(
+    out_line(&format!(
         "sweep `{}`: {} cases, {} at a time, under {}",
         sc.name,
         cases.len(),
         jobs,
         root.display()
-    );
+    ))?;
     let bar = ProgressBar::new(cases.len() as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -266,39 +482,51 @@ fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) 
         let line = match o {
             CaseOutcome::Done(s) => format!("done    {name} ({:.1} s)", s.wall_seconds),
             CaseOutcome::Skipped(_) => format!("skipped {name} (finished earlier)"),
+            CaseOutcome::Recomputed(s, why) => {
+                format!("redone  {name} ({:.1} s; {why})", s.wall_seconds)
+            }
             CaseOutcome::Failed(e) => format!("FAILED  {name}: {e}"),
         };
         if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
             bar.println(line);
         } else {
-            eprintln!("{line}");
+            err_line(&line);
         }
         bar.inc(1);
     };
-    let results = run_sweep(&cases, &root, jobs, &on_case);
+    let stop = stop_flag();
+    let results = capillary_cases::run::run_sweep_with_stop(
+        &cases,
+        &root,
+        jobs,
+        Some(Arc::clone(&stop)),
+        &on_case,
+    );
     bar.finish_and_clear();
     capillary_cases::run::write_sweep_overview(&root, &results)?;
-    println!(
+    out_line(&format!(
         "overview: {} (overview.csv, overview_*.png)",
         root.display()
-    );
+    ))?;
     let failed = results
         .iter()
         .filter(|(_, o)| matches!(o, CaseOutcome::Failed(_)))
         .count();
-    println!("{} cases: {} failed", results.len(), failed);
+    out_line(&format!("{} cases: {} failed", results.len(), failed))?;
+    if stop.load(Ordering::Relaxed) {
+        return Err(anyhow::Error::new(SweepInterrupted));
+    }
     if failed > 0 {
         bail!("{failed} sweep case(s) failed");
     }
     Ok(())
 }
 
-fn cmd_info(scene: &str, preset: Option<&str>) -> Result<()> {
-    let cfg = with_preset(load_scene(Some(scene))?, preset)?;
+fn cmd_info(scene: &str, sets: &[String], preset: Option<&str>) -> Result<()> {
+    let cfg = load_scene(Some(scene), sets, preset)?;
     let conv = cfg.validate()?;
     let t = ParameterTable::new(&cfg, &conv)?;
-    println!("{}", t.to_markdown());
-    Ok(())
+    out_line(&t.to_markdown())
 }
 
 fn cmd_atlas(
@@ -320,7 +548,7 @@ fn cmd_atlas(
         };
         let started = std::time::Instant::now();
         let on_record = |r: &atlas::Record| {
-            eprintln!(
+            err_line(&format!(
                 "[{:6.0} s] {:<13} {:<24} {:<22} N={:<4} {} = {:.3e}  cpu {:.2} s  wall {:.2} s  {:.1} MLUPS",
                 started.elapsed().as_secs_f64(),
                 r.problem,
@@ -332,10 +560,10 @@ fn cmd_atlas(
                 r.cpu_s,
                 r.wall_s,
                 r.mlups
-            )
+            ))
         };
         let on_failure = |knob: &str, value: &str, e: &atlas::AtlasError| {
-            eprintln!("skipped {knob} = {value}: {e}")
+            err_line(&format!("skipped {knob} = {value}: {e}"))
         };
         atlas::run_atlas(
             &AtlasOptions {
@@ -376,11 +604,48 @@ fn cmd_atlas(
             "atlas.csv",
         )?
     };
-    println!("{} runs", records.len());
+    out_line(&format!("{} runs", records.len()))?;
     for w in written {
-        println!("wrote {}", w.display());
+        out_line(&format!("wrote {}", w.display()))?;
     }
     Ok(())
+}
+
+/// Exit code of an error (see the module docs): 2 for invalid input, 130 for an interruption, 1 otherwise.
+fn exit_code(e: &anyhow::Error) -> i32 {
+    use capillary_cases::CasesError as E;
+    if e.downcast_ref::<Invalid>().is_some() {
+        return 2;
+    }
+    if e.downcast_ref::<SweepInterrupted>().is_some() {
+        return 130;
+    }
+    match e.downcast_ref::<E>() {
+        Some(E::Interrupted { .. }) => 130,
+        Some(
+            E::OutOfRange { .. }
+            | E::Inconsistent(_)
+            | E::Parse { .. }
+            | E::Units(_)
+            | E::UnknownScene(_)
+            | E::Refused { .. },
+        ) => 2,
+        _ => 1,
+    }
+}
+
+/// The error and its causes, each printed once (a cause whose text the message already contains is skipped, so
+/// an OS message is not repeated).
+fn error_text(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !text.contains(&c) {
+            text.push_str(": ");
+            text.push_str(&c);
+        }
+    }
+    text
 }
 
 fn main() {
@@ -389,6 +654,9 @@ fn main() {
         scene: None,
         out: None,
         resume: false,
+        force: false,
+        dry_run: false,
+        set: Vec::new(),
         profile: false,
         threads: None,
         preset: None,
@@ -398,18 +666,28 @@ fn main() {
             scene,
             out,
             resume,
+            force,
+            dry_run,
+            set,
             profile,
             threads,
             preset,
-        } => cmd_run(scene, out, resume, profile, threads, preset),
+        } => cmd_run(RunArgs {
+            scene,
+            out,
+            resume,
+            force,
+            dry_run,
+            set,
+            profile,
+            threads,
+            preset,
+        }),
         Command::Sweep { sweep, out, jobs } => cmd_sweep(sweep, out, jobs),
-        Command::Scenes => {
-            for e in SCENES {
-                println!("{:<26} {}", e.name, e.summary);
-            }
-            Ok(())
-        }
-        Command::Info { scene, preset } => cmd_info(&scene, preset.as_deref()),
+        Command::Scenes => SCENES
+            .iter()
+            .try_for_each(|e| out_line(&format!("{:<26} {}", e.name, e.summary))),
+        Command::Info { scene, set, preset } => cmd_info(&scene, &set, preset.as_deref()),
         Command::Atlas {
             problem,
             quick,
@@ -421,23 +699,7 @@ fn main() {
         } => cmd_atlas(problem, quick, out, docs, jobs, knobs, &from_csv),
     };
     if let Err(e) = r {
-        eprintln!("error: {e:#}");
-        let code = if e
-            .downcast_ref::<capillary_cases::CasesError>()
-            .is_some_and(|c| {
-                matches!(
-                    c,
-                    capillary_cases::CasesError::OutOfRange { .. }
-                        | capillary_cases::CasesError::Inconsistent(_)
-                        | capillary_cases::CasesError::Parse { .. }
-                        | capillary_cases::CasesError::Units(_)
-                        | capillary_cases::CasesError::UnknownScene(_)
-                )
-            }) {
-            2
-        } else {
-            1
-        };
-        std::process::exit(code);
+        err_line(&format!("error: {}", error_text(&e)));
+        std::process::exit(exit_code(&e));
     }
 }

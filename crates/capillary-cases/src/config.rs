@@ -16,7 +16,7 @@
 //! cfg.validate().unwrap();
 //! ```
 
-use crate::error::CasesError;
+use crate::error::{CasesError, sci};
 use lbm_core::units::{LatticeChoice, PhysicalScales, UnitConverter};
 use serde::{Deserialize, Serialize};
 
@@ -98,11 +98,23 @@ impl ChannelConfig {
 
 /// Lattice resolution and relaxation (physics.md §2, the missing Table 1) \[assumption\].
 ///
-/// Give either `tau` alone (simulated Re = physical Re = 10⁻²: millions of steps, physics.md §2.1), or
-/// `simulated_re` together with exactly one of `tau` or `u_max_lattice`. The conversion keeps `Ca`, the bond
-/// stiffness relative to the viscous scale and rates × `H/u_max` fixed (see [`lbm_core::units`]).
+/// The TOML keys `tau`, `simulated_re` and `u_max_lattice` select the lattice ([`LatticeConfig::choice`]) by which of
+/// them are written:
+///
+/// | written in `[lattice]` | lattice |
+/// | --- | --- |
+/// | none of the three | the defaults, `tau = 1.0` with `simulated_re = 0.1` |
+/// | `tau` alone | that τ at the physical Re (= 10⁻² for the study's channel: millions of steps, physics.md §2.1) |
+/// | `simulated_re` alone | `tau = 1.0` with that Re |
+/// | `tau` + `simulated_re` | both as given |
+/// | `u_max_lattice` + `simulated_re` | both as given (τ derived) |
+///
+/// Anything else (`u_max_lattice` alone, `tau` with `u_max_lattice`) is refused. A key that is written is never
+/// completed by a default of another key, so every combination above is writable and round-trips through
+/// `config.toml`. The conversion keeps `Ca`, the bond stiffness relative to the viscous scale and rates × `H/u_max`
+/// fixed (see [`lbm_core::units`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(from = "LatticeConfigToml")]
 pub struct LatticeConfig {
     /// Lattice spacings across the channel `N_H = H/Δx` \[–\]; accepted 8–1000. Default 30 \[assumption:
     /// affordable on 2 cores; the study's N_L,0 = 60 suggests N_H ≈ 225–450, physics.md §2.2\].
@@ -133,6 +145,51 @@ impl Default for LatticeConfig {
     }
 }
 
+/// TOML mirror of [`LatticeConfig`]: the three lattice-choice keys stay absent unless written.
+#[derive(Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct LatticeConfigToml {
+    n_h: usize,
+    tau: Option<f64>,
+    simulated_re: Option<f64>,
+    u_max_lattice: Option<f64>,
+    mach_limit: f64,
+    collision: crate::coupling::fluid::CollisionKind,
+}
+
+impl Default for LatticeConfigToml {
+    fn default() -> Self {
+        let d = LatticeConfig::default();
+        Self {
+            n_h: d.n_h,
+            tau: None,
+            simulated_re: None,
+            u_max_lattice: None,
+            mach_limit: d.mach_limit,
+            collision: d.collision,
+        }
+    }
+}
+
+impl From<LatticeConfigToml> for LatticeConfig {
+    fn from(t: LatticeConfigToml) -> Self {
+        let d = LatticeConfig::default();
+        let (tau, simulated_re) = match (t.tau, t.simulated_re, t.u_max_lattice) {
+            (None, None, None) => (d.tau, d.simulated_re),
+            (None, Some(re), None) => (d.tau, Some(re)),
+            (tau, re, _) => (tau, re),
+        };
+        Self {
+            n_h: t.n_h,
+            tau,
+            simulated_re,
+            u_max_lattice: t.u_max_lattice,
+            mach_limit: t.mach_limit,
+            collision: t.collision,
+        }
+    }
+}
+
 impl LatticeConfig {
     /// The lattice choice these fields select.
     ///
@@ -144,9 +201,25 @@ impl LatticeConfig {
             (Some(tau), None, None) => Ok(LatticeChoice::Tau { tau }),
             (Some(tau), Some(reynolds), None) => Ok(LatticeChoice::TauAndReynolds { tau, reynolds }),
             (None, Some(reynolds), Some(u_max)) => Ok(LatticeChoice::VelocityAndReynolds { u_max, reynolds }),
-            _ => Err(CasesError::Inconsistent(
-                "lattice: give `tau` alone, `tau` + `simulated_re`, or `u_max_lattice` + `simulated_re`".into(),
-            )),
+            (tau, re, u) => {
+                let given: Vec<&str> = [
+                    tau.map(|_| "tau"),
+                    re.map(|_| "simulated_re"),
+                    u.map(|_| "u_max_lattice"),
+                ]
+                .into_iter()
+                .flatten()
+                .collect();
+                Err(CasesError::Inconsistent(format!(
+                    "[lattice] gives {}: write `tau` alone, `simulated_re` alone (τ = 1), `tau` + `simulated_re`, \
+                     or `u_max_lattice` + `simulated_re`",
+                    if given.is_empty() {
+                        "none of `tau`, `simulated_re`, `u_max_lattice`".to_string()
+                    } else {
+                        format!("`{}`", given.join("` + `"))
+                    }
+                )))
+            }
         }
     }
 }
@@ -290,6 +363,7 @@ pub struct CellConfig {
 struct CellConfigToml {
     shape: CellShape,
     phys_diameter: f64,
+    #[serde(deserialize_with = "exact_pair")]
     phys_center: [f64; 2],
     ca: f64,
     bending_ratio: Option<f64>,
@@ -315,6 +389,19 @@ impl Default for CellConfigToml {
             marker_spacing: None,
             relax_time: c.relax_time,
         }
+    }
+}
+
+/// Deserialises a fixed-length pair `[x, y]` and refuses extra or missing elements (serde's array impl would
+/// accept and drop extra ones).
+fn exact_pair<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    match v.as_slice() {
+        [x, y] => Ok([*x, *y]),
+        _ => Err(serde::de::Error::custom(format!(
+            "expected exactly 2 numbers [x, y], found {}",
+            v.len()
+        ))),
     }
 }
 
@@ -828,12 +915,127 @@ fn check(field: &str, value: f64, ok: bool, accepted: &str) -> Result<(), CasesE
     if value.is_finite() && ok {
         Ok(())
     } else {
-        Err(CasesError::range(field, value, accepted))
+        Err(CasesError::range(field, sci(value), accepted))
+    }
+}
+
+/// A number derived from user fields must be finite and within `[lo, hi]`; the error names the user's field
+/// (`field` = its value) and reports the derived number as derived.
+#[allow(clippy::too_many_arguments)]
+fn check_derived(
+    field: &str,
+    value: f64,
+    derived: &str,
+    d: f64,
+    lo: f64,
+    hi: f64,
+    why: &str,
+) -> Result<(), CasesError> {
+    if d.is_finite() && d >= lo && d <= hi {
+        Ok(())
+    } else {
+        Err(CasesError::range(
+            field,
+            sci(value),
+            format!(
+                "gives {derived} (derived) = {}, accepted [{}, {}] ({why})",
+                sci(d),
+                sci(lo),
+                sci(hi)
+            ),
+        ))
+    }
+}
+
+/// Bytes per lattice node the run allocates, by part (see [`SceneConfig::memory_estimate`]): the fluid's
+/// double-buffered D2Q9 populations (2 × 9 f64) and its density, velocity and force fields (5 f64).
+pub const FLUID_BYTES_PER_NODE: u64 = 2 * 9 * 8 + 5 * 8;
+/// Bytes per node of the immersed-boundary coupling fields (density copy, force and velocity scratch: 6 f64).
+pub const COUPLING_BYTES_PER_NODE: u64 = 6 * 8;
+/// Bytes per node while a checkpoint is written: a copy of the solver state (14 f64) and its JSON text
+/// (at most 25 characters per number).
+pub const CHECKPOINT_BYTES_PER_NODE: u64 = 14 * 8 + 14 * 25;
+/// Bytes per node while a VTK snapshot is written: physical copies of velocity, pressure, density (4 f64) and the
+/// encoded text (at most 25 characters per number).
+pub const VTK_BYTES_PER_NODE: u64 = 4 * 8 + 4 * 25;
+/// Fraction of the physical memory (`MemTotal` of `/proc/meminfo`) a run may allocate by default.
+pub const MEMORY_FRACTION: f64 = 0.5;
+/// Memory limit when `/proc/meminfo` cannot be read (8 GiB).
+pub const FALLBACK_MEMORY_LIMIT: u64 = 8 << 30;
+/// Environment variable overriding the memory limit, in bytes (suffixes `k`, `M`, `G` accepted, powers of 1024).
+pub const MAX_MEMORY_ENV: &str = "CAPILLARY_MAX_MEMORY";
+
+/// The memory a run may allocate \[bytes\]: `$CAPILLARY_MAX_MEMORY` if set (bytes, or with a `k`/`M`/`G` suffix),
+/// else [`MEMORY_FRACTION`] of `MemTotal` in `/proc/meminfo`, else [`FALLBACK_MEMORY_LIMIT`].
+pub fn memory_limit() -> u64 {
+    if let Ok(v) = std::env::var(MAX_MEMORY_ENV)
+        && let Some(b) = parse_bytes(&v)
+    {
+        return b;
+    }
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("MemTotal:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<u64>().ok())
+        })
+        .map_or(FALLBACK_MEMORY_LIMIT, |kb| {
+            (kb as f64 * 1024.0 * MEMORY_FRACTION) as u64
+        })
+}
+
+fn parse_bytes(v: &str) -> Option<u64> {
+    let v = v.trim();
+    let (num, mul) = match v.char_indices().last()? {
+        (i, 'k' | 'K') => (&v[..i], 1u64 << 10),
+        (i, 'M') => (&v[..i], 1 << 20),
+        (i, 'G') => (&v[..i], 1 << 30),
+        _ => (v, 1),
+    };
+    num.trim().parse::<u64>().ok().map(|n| n.saturating_mul(mul))
+}
+
+/// Formats a byte count for messages (`7.2 GB`).
+fn fmt_bytes(b: u64) -> String {
+    let b = b as f64;
+    if b >= 1e9 {
+        format!("{:.1} GB", b / 1e9)
+    } else if b >= 1e6 {
+        format!("{:.1} MB", b / 1e6)
+    } else {
+        format!("{:.0} kB", b / 1e3)
     }
 }
 
 fn check_pos(field: &str, value: f64) -> Result<(), CasesError> {
     check(field, value, value > 0.0, "must be finite and > 0")
+}
+
+/// Checks a name that becomes a directory under the output root (a scene's `name`, a sweep's `name`, a sweep
+/// case): non-empty, at most 200 characters of `[A-Za-z0-9_.-]`, not starting with `.` (so neither `.`, `..`
+/// nor a hidden directory such as the pre-relaxation `.cache`). A `/`, a `\\` or an absolute path cannot pass.
+///
+/// # Errors
+/// [`CasesError::OutOfRange`] naming `field` and the name.
+pub fn validate_name(field: &str, name: &str) -> Result<(), CasesError> {
+    let ok = !name.is_empty()
+        && name.len() <= 200
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
+    if ok {
+        Ok(())
+    } else {
+        Err(CasesError::range(
+            field,
+            format!("{name:?}"),
+            "1–200 characters of [A-Za-z0-9_.-], not starting with `.` (it names a directory under the output \
+             root: no `/`, `..` or absolute path)",
+        ))
+    }
 }
 
 impl SceneConfig {
@@ -902,24 +1104,13 @@ impl SceneConfig {
     /// contradictory sections (cell wider than the channel, particle overlapping the wall or the cell, sections
     /// missing for the scene kind), [`CasesError::Units`] for τ/Mach limits.
     pub fn validate(&self) -> Result<UnitConverter, CasesError> {
-        if self.name.is_empty()
-            || !self
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
-        {
-            return Err(CasesError::range(
-                "name",
-                format!("{:?}", self.name),
-                "non-empty, characters [A-Za-z0-9_.-] only (it names the output directory)",
-            ));
-        }
+        validate_name("name", &self.name)?;
         let ch = &self.channel;
         check(
             "channel.phys_height",
             ch.phys_height,
-            ch.phys_height > 0.0 && ch.phys_height < 1e-2,
-            "in (0, 1e-2) m",
+            ch.phys_height >= 1e-9 && ch.phys_height < 1e-2,
+            "in [1e-9, 1e-2) m",
         )?;
         check(
             "channel.length_ratio",
@@ -927,9 +1118,26 @@ impl SceneConfig {
             (1.0..=100.0).contains(&ch.length_ratio),
             "in [1, 100]",
         )?;
-        check_pos("channel.phys_nu", ch.phys_nu)?;
-        check_pos("channel.phys_rho", ch.phys_rho)?;
-        check_pos("channel.phys_u_max", ch.phys_u_max)?;
+        // physical bands wide enough for any liquid in a micro-channel and narrow enough that every derived
+        // lattice number stays finite (checked again below as derived numbers)
+        check(
+            "channel.phys_nu",
+            ch.phys_nu,
+            (1e-9..=1e-1).contains(&ch.phys_nu),
+            "in [1e-9, 1e-1] m²/s (water 1e-6)",
+        )?;
+        check(
+            "channel.phys_rho",
+            ch.phys_rho,
+            (1e-1..=1e5).contains(&ch.phys_rho),
+            "in [1e-1, 1e5] kg/m³ (water 1e3)",
+        )?;
+        check(
+            "channel.phys_u_max",
+            ch.phys_u_max,
+            (1e-9..=1e2).contains(&ch.phys_u_max),
+            "in [1e-9, 1e2] m/s",
+        )?;
         let lat = &self.lattice;
         if !(8..=1000).contains(&lat.n_h) {
             return Err(CasesError::range(
@@ -964,6 +1172,22 @@ impl SceneConfig {
             )?;
         }
         let conv = self.converter()?;
+        for (name, d) in [
+            ("Δx", conv.dx()),
+            ("Δt", conv.dt()),
+            ("u_max,lu", conv.u_max()),
+            ("ν_lu", conv.nu()),
+        ] {
+            check_derived(
+                "lattice.n_h",
+                lat.n_h as f64,
+                name,
+                d,
+                f64::MIN_POSITIVE,
+                f64::MAX,
+                "with channel.* and lattice.*: must be finite and > 0",
+            )?;
+        }
         let tau = conv.tau();
         check(
             "lattice.tau (derived)",
@@ -997,10 +1221,10 @@ impl SceneConfig {
             ">= 0 (0 disables)",
         )?;
         let steps = conv.steps_for_convective_time(r.t_end);
-        if steps > 1e9 {
+        if !(steps <= 1e9) {
             return Err(CasesError::range(
                 "run.t_end",
-                r.t_end,
+                sci(r.t_end),
                 format!(
                     "needs {steps:.3e} lattice steps (> 1e9); lower lattice.n_h or raise lattice.simulated_re"
                 ),
@@ -1034,8 +1258,17 @@ impl SceneConfig {
         check(
             "contact.repulsion_strength",
             c.repulsion_strength,
-            c.repulsion_strength >= 0.0,
-            ">= 0",
+            (0.0..=1e-2).contains(&c.repulsion_strength),
+            "in [0, 1e-2] lattice units (the study's 8.84e-6; larger values launch the bodies)",
+        )?;
+        check(
+            "contact.phys_particle_wall_range",
+            c.phys_particle_wall_range,
+            c.phys_particle_wall_range >= 0.0 && c.phys_particle_wall_range <= 0.1 * ch.phys_height,
+            &format!(
+                "in [0, {}] m (0 disables; at most channel.phys_height/10)",
+                sci(0.1 * ch.phys_height)
+            ),
         )?;
 
         // sections required by the scene kind
@@ -1106,7 +1339,49 @@ impl SceneConfig {
             }
         }
         self.validate_stability(&conv)?;
+        self.validate_memory(&conv, memory_limit())?;
         Ok(conv)
+    }
+
+    /// Bytes the run of this configuration allocates at its peak, estimated from the grid `nx × ny`
+    /// ([`crate::table::grid_shape`]): [`FLUID_BYTES_PER_NODE`] + [`COUPLING_BYTES_PER_NODE`], plus
+    /// [`CHECKPOINT_BYTES_PER_NODE`] when checkpoints are on and [`VTK_BYTES_PER_NODE`] when VTK is on (the membranes
+    /// and bonds are a few thousand vertices, negligible).
+    pub fn memory_estimate(&self, conv: &UnitConverter) -> u64 {
+        let (nx, ny) = crate::table::grid_shape(self, conv);
+        let mut per_node = FLUID_BYTES_PER_NODE + COUPLING_BYTES_PER_NODE;
+        if self.run.checkpoint_every > 0.0 {
+            per_node += CHECKPOINT_BYTES_PER_NODE;
+        }
+        if self.output.vtk && self.run.vtk_every > 0.0 {
+            per_node += VTK_BYTES_PER_NODE;
+        }
+        (nx as u64).saturating_mul(ny as u64).saturating_mul(per_node)
+    }
+
+    /// Refuses a configuration whose [`SceneConfig::memory_estimate`] exceeds `limit` bytes ([`memory_limit`] in
+    /// [`SceneConfig::validate`]).
+    ///
+    /// # Errors
+    /// [`CasesError::OutOfRange`] naming `lattice.n_h`, the grid and both byte counts.
+    pub fn validate_memory(&self, conv: &UnitConverter, limit: u64) -> Result<(), CasesError> {
+        let need = self.memory_estimate(conv);
+        if need > limit {
+            let (nx, ny) = crate::table::grid_shape(self, conv);
+            return Err(CasesError::range(
+                "lattice.n_h",
+                self.lattice.n_h,
+                format!(
+                    "with channel.length_ratio = {} the grid of {nx} × {ny} nodes needs about {} (derived), above the \
+                     memory limit {} ({MEMORY_FRACTION} of the physical memory, or ${MAX_MEMORY_ENV}); lower \
+                     lattice.n_h or channel.length_ratio",
+                    sci(self.channel.length_ratio),
+                    fmt_bytes(need),
+                    fmt_bytes(limit)
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn validate_cell(
@@ -1121,14 +1396,14 @@ impl SceneConfig {
         if d >= h {
             return Err(CasesError::range(
                 "cell.phys_diameter",
-                d,
-                format!("must be smaller than the channel width channel.phys_height = {h:e} m"),
+                sci(d),
+                format!("must be smaller than the channel width channel.phys_height = {h:.4e} m"),
             ));
         }
         if d < 4.0 * dx {
             return Err(CasesError::range(
                 "cell.phys_diameter",
-                d,
+                sci(d),
                 format!(
                     "must span at least 4 lattice spacings (Δx = {dx:.3e} m); raise lattice.n_h"
                 ),
@@ -1178,8 +1453,8 @@ impl SceneConfig {
         check(
             "cell.density_ratio",
             cell.density_ratio,
-            cell.density_ratio > 0.0 && cell.density_ratio <= 100.0,
-            "in (0, 100]",
+            (1e-2..=100.0).contains(&cell.density_ratio),
+            "in [1e-2, 100]",
         )?;
         check(
             "cell.marker_spacing",
@@ -1220,9 +1495,9 @@ impl SceneConfig {
         if p.phys_gap < wall_range {
             return Err(CasesError::range(
                 "particle.phys_gap",
-                p.phys_gap,
+                sci(p.phys_gap),
                 format!(
-                    ">= contact.phys_particle_wall_range = {wall_range:e} m (inside it the wall repulsion ∝ d^(-5/2) \
+                    ">= contact.phys_particle_wall_range = {wall_range:.4e} m (inside it the wall repulsion ∝ d^(-5/2) \
                      launches the particle: a 1 nm gap throws a rigid particle 71Δx in one step, docs/stability.md)"
                 ),
             ));
@@ -1231,9 +1506,9 @@ impl SceneConfig {
         if p.phys_gap + p.lift(dx) + ph >= h - dx {
             return Err(CasesError::range(
                 "particle.aspect_ratio",
-                p.aspect_ratio,
+                sci(p.aspect_ratio),
                 format!(
-                    "particle top at {:.4e} m reaches the upper wall region (channel width {h:e} m minus Δx)",
+                    "particle top at {:.4e} m reaches the upper wall region (channel width {h:.4e} m minus Δx)",
                     p.phys_gap + ph
                 ),
             ));
@@ -1241,7 +1516,7 @@ impl SceneConfig {
         if ph < 1.5 * dx {
             return Err(CasesError::range(
                 "particle.aspect_ratio",
-                p.aspect_ratio,
+                sci(p.aspect_ratio),
                 format!(
                     "particle height {ph:.3e} m spans fewer than 1.5 lattice spacings (Δx = {dx:.3e} m); raise lattice.n_h"
                 ),
@@ -1261,8 +1536,8 @@ impl SceneConfig {
         check(
             "particle.density_ratio",
             p.density_ratio,
-            p.density_ratio > 0.0 && p.density_ratio <= 100.0,
-            "in (0, 100]",
+            (1e-2..=100.0).contains(&p.density_ratio),
+            "in [1e-2, 100]",
         )?;
         if p.mechanics == ParticleMechanics::Soft {
             check(
@@ -1278,7 +1553,7 @@ impl SceneConfig {
         {
             return Err(CasesError::range(
                 "particle.density_ratio",
-                p.density_ratio,
+                sci(p.density_ratio),
                 format!(
                     ">= {MIN_DENSITY_RATIO_REACTION} with ibm.load_method = \"reaction\" (the explicit reaction coupling of a free \
                      body diverges for lighter bodies, measured; use load_method = \"probe\", the study's)"
@@ -1333,50 +1608,125 @@ impl SceneConfig {
             "adhesion.phys_rest_length",
             a.phys_rest_length,
             a.phys_rest_length > 0.0 && a.phys_rest_length < a.phys_y_cr,
-            &format!("in (0, adhesion.phys_y_cr = {:e}) m", a.phys_y_cr),
+            &format!("in (0, adhesion.phys_y_cr = {:.4e}) m", a.phys_y_cr),
         )?;
         if a.phys_y_cr <= p.phys_gap {
             return Err(CasesError::range(
                 "adhesion.phys_y_cr",
-                a.phys_y_cr,
+                sci(a.phys_y_cr),
                 format!(
-                    "must exceed particle.phys_gap = {:e} m, else no bond can ever form",
+                    "must exceed particle.phys_gap = {:.4e} m, else no bond can ever form",
                     p.phys_gap
                 ),
             ));
         }
-        check_pos("adhesion.kf_over_kr0", a.kf_over_kr0)?;
-        check_pos("adhesion.phys_k_r0", a.phys_k_r0)?;
+        check(
+            "adhesion.kf_over_kr0",
+            a.kf_over_kr0,
+            a.kf_over_kr0 > 0.0 && a.kf_over_kr0 <= 1e12,
+            "in (0, 1e12]",
+        )?;
+        check(
+            "adhesion.phys_k_r0",
+            a.phys_k_r0,
+            a.phys_k_r0 > 0.0 && a.phys_k_r0 <= 1e9,
+            "in (0, 1e9] 1/s",
+        )?;
         check(
             "adhesion.sigma_ts_ratio",
             a.sigma_ts_ratio,
             (0.0..=10.0).contains(&a.sigma_ts_ratio),
             "in [0, 10] (< 1 slip, = 1 ideal, > 1 catch)",
         )?;
-        check_pos("adhesion.phys_kbt", a.phys_kbt)?;
-        check_pos("adhesion.phys_gamma", a.phys_gamma)?;
+        check(
+            "adhesion.phys_kbt",
+            a.phys_kbt,
+            (1e-24..=1e-18).contains(&a.phys_kbt),
+            "in [1e-24, 1e-18] J (k_B T at 0.07 K to 72 000 K; 310 K is 4.28e-21)",
+        )?;
+        check(
+            "adhesion.phys_gamma",
+            a.phys_gamma,
+            a.phys_gamma > 0.0 && a.phys_gamma <= 1e-7,
+            "in (0, 1e-7] m (Bell's reactive compliance; typical 0.1–1 nm)",
+        )?;
+        // the rate laws' exponents at the formation cut-off y_cr must stay representable (exp(709) overflows)
+        let sigma_si = conv.bond_stiffness_physical(a.sigma_tilde);
+        check_derived(
+            "adhesion.sigma_tilde",
+            a.sigma_tilde,
+            "bond stiffness σ = σ̃ ρ ν²/H [N/m]",
+            sigma_si,
+            f64::MIN_POSITIVE,
+            1e3,
+            "from channel.phys_rho, channel.phys_nu, channel.phys_height",
+        )?;
+        let stretch = a.phys_y_cr - a.phys_rest_length;
+        let exponent = match a.rate_law {
+            RateLawKind::Dembo => {
+                sigma_si * a.sigma_ts_ratio.max(1.0) * stretch * stretch / (2.0 * a.phys_kbt)
+            }
+            RateLawKind::Bell => a.phys_gamma * sigma_si * stretch / a.phys_kbt,
+        };
+        let law = match a.rate_law {
+            RateLawKind::Dembo => "Dembo exponent σ (y_cr − λ)²/(2 k_B T)",
+            RateLawKind::Bell => "Bell exponent γ σ (y_cr − λ)/(k_B T)",
+        };
+        check_derived(
+            "adhesion.phys_kbt",
+            a.phys_kbt,
+            law,
+            exponent,
+            0.0,
+            200.0,
+            "rates k_0·exp(exponent) at the cut-off must stay finite; from adhesion.sigma_tilde, phys_y_cr, \
+             phys_rest_length, phys_gamma and channel.*",
+        )?;
         let kf_dt = conv.rate_to_lattice(a.phys_k_r0 * a.kf_over_kr0);
-        if kf_dt > KINETIC_STEP_LIMIT {
+        if !(kf_dt.is_finite() && kf_dt <= KINETIC_STEP_LIMIT) {
             return Err(CasesError::range(
                 "adhesion.phys_k_r0",
-                a.phys_k_r0,
+                sci(a.phys_k_r0),
                 format!(
-                    "gives k_f0 Δt = {kf_dt:.3} > {KINETIC_STEP_LIMIT} per lattice step; lower k_r0 or raise lattice.n_h"
+                    "with adhesion.kf_over_kr0 = {} gives k_f0 Δt (derived) = {} per lattice step, accepted <= \
+                     {KINETIC_STEP_LIMIT}; lower adhesion.phys_k_r0 or adhesion.kf_over_kr0, raise lattice.n_h or \
+                     channel.phys_u_max (Δt = {} s, derived)",
+                    sci(a.kf_over_kr0),
+                    sci(kf_dt),
+                    sci(conv.dt())
                 ),
             ));
         }
         Ok(())
     }
 
+    /// The value of a dotted field as written in the canonical TOML (numbers in scientific notation), if present.
+    fn field_value(&self, field: &str) -> Option<String> {
+        let v = toml::Value::try_from(self).ok()?;
+        let mut t = &v;
+        for part in field.split('.') {
+            t = t.get(part)?;
+        }
+        Some(match t {
+            toml::Value::Float(x) => sci(*x),
+            other => other.to_string(),
+        })
+    }
+
     fn validate_stability(&self, conv: &UnitConverter) -> Result<(), CasesError> {
         for s in crate::table::stability_numbers(self, conv)? {
-            if s.enforced && !s.ok() {
+            if (s.enforced || !s.value.is_finite()) && !s.ok() {
+                let value = self.field_value(s.field).unwrap_or_else(|| "?".into());
                 return Err(CasesError::range(
                     s.field,
-                    format!("{:.4} ({})", s.value, s.name),
+                    value,
                     format!(
-                        "{} must be <= {} ({}): {}",
-                        s.name, s.limit, s.reason, s.remedy
+                        "gives {} (derived) = {}, accepted <= {} ({}): {}",
+                        s.name,
+                        sci(s.value),
+                        sci(s.limit),
+                        s.reason,
+                        s.remedy
                     ),
                 ));
             }

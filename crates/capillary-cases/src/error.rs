@@ -80,6 +80,63 @@ pub enum CasesError {
     /// The requested scene name is not registered.
     #[error("unknown scene `{0}` (see `capillary scenes`)")]
     UnknownScene(String),
+    /// An existing file or directory refuses the request: a checkpoint or an output directory of another
+    /// configuration (the message lists the fields that differ), a corrupt checkpoint or cache file, a finished
+    /// run asked to resume. Nothing was written.
+    #[error("{path}: {reason}")]
+    Refused {
+        /// The file or directory concerned.
+        path: PathBuf,
+        /// Why, and what to do instead.
+        reason: String,
+    },
+    /// The run was interrupted (SIGINT/SIGTERM through [`crate::run::RunOptions::stop`]) after finishing a step;
+    /// a checkpoint and the time series up to that step were written.
+    #[error(
+        "interrupted at step {step} (t·u_max/H = {t_star:.4}); checkpoint written, continue with --resume"
+    )]
+    Interrupted {
+        /// Steps completed.
+        step: u64,
+        /// Simulated time t·u_max/H reached.
+        t_star: f64,
+    },
+}
+
+/// Formats a number for messages in scientific notation with at most 6 significant digits, trailing zeros
+/// dropped: `1e300`, `2.5e-6`, `1.2e-6`, `NaN`, `inf`.
+pub fn sci(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let s = format!("{x:.5e}");
+    match s.split_once('e') {
+        Some((m, e)) => {
+            let m = if m.contains('.') {
+                m.trim_end_matches('0').trim_end_matches('.')
+            } else {
+                m
+            };
+            format!("{m}e{e}")
+        }
+        None => s,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sci;
+
+    #[test]
+    fn sci_prints_at_most_six_significant_digits() {
+        assert_eq!(sci(1e300), "1e300");
+        assert_eq!(sci(1e-300), "1e-300");
+        assert_eq!(sci(2.5e-6), "2.5e-6");
+        assert_eq!(sci(0.1 + 0.2), "3e-1");
+        assert_eq!(sci(1.0 / 3.0), "3.33333e-1");
+        assert_eq!(sci(f64::NAN), "NaN");
+        assert_eq!(sci(-f64::INFINITY), "-inf");
+    }
 }
 
 impl CasesError {

@@ -4,6 +4,24 @@
 //! identically; [`run_sweep`] runs cases in parallel and skips finished ones.
 //!
 //! Nothing is written before the configuration has been validated, so bad input overwrites nothing.
+//!
+//! # One configuration per directory
+//! A run directory belongs to one configuration: [`OWNER_FILE`] holds its
+//! [`crate::provenance::config_hash`], and a checkpoint carries the hash and the canonical configuration.
+//! [`run_case`] refuses ([`CasesError::Refused`], the message lists the fields that differ, e.g.
+//! `` `cell.ca`: 1e-3 (checkpoint) vs 2e-3 (now) ``) to write into a directory holding a run of another
+//! configuration unless [`RunOptions::force`] is set, which first removes the run outputs ([`clear_run_outputs`]);
+//! a rerun of the same configuration replaces the old outputs the same way, so no stale figure, VTK frame or
+//! summary survives. `--resume`:
+//! - with a checkpoint of the same configuration continues it bitwise; only `run.t_end` may differ, and not end
+//!   before the checkpoint's step;
+//! - with a checkpoint of another configuration is refused;
+//! - without a checkpoint starts from step 0 and says so ([`RunEvent::Message`]);
+//! - on a finished run of the same configuration does nothing and returns its summary (and says so).
+//!
+//! # Interruption
+//! [`RunOptions::stop`] is polled after every step: when set, the run finishes the step, writes a checkpoint and the
+//! time series and returns [`CasesError::Interrupted`] (the CLI sets it on SIGINT/SIGTERM).
 
 use crate::config::{CellShape, SceneConfig, SceneKind};
 use crate::error::CasesError;
@@ -18,7 +36,28 @@ use ibm_mls::Pt2;
 use lbm_core::Threads;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+
+/// Marker file of a run directory: the [`crate::provenance::config_hash`] of the configuration it belongs to.
+pub const OWNER_FILE: &str = "config.hash";
+
+/// Top-level files a run writes (with [`OWNER_FILE`]); [`clear_run_outputs`] removes them and the VTK frames.
+pub const RUN_OUTPUTS: &[&str] = &[
+    "config.toml",
+    "parameters.md",
+    "parameters.csv",
+    "timeseries.csv",
+    "summary.json",
+    "timeseries.png",
+    "timeseries.svg",
+    "shapes.png",
+    "shapes.svg",
+    "run.pvd",
+    CHECKPOINT_FILE,
+    OWNER_FILE,
+];
 
 /// File name of the checkpoint in the run directory.
 pub const CHECKPOINT_FILE: &str = "checkpoint.json";
@@ -41,6 +80,12 @@ pub struct RunOptions {
     pub max_steps: Option<u64>,
     /// Report per-stage wall-clock times at the end (`--profile`).
     pub profile: bool,
+    /// Remove the run outputs of whatever run the directory holds before starting (`--force`), instead of
+    /// refusing a directory of another configuration.
+    pub force: bool,
+    /// Polled after every step: when it reads `true` the run writes a checkpoint and the time series and returns
+    /// [`CasesError::Interrupted`] (None: never).
+    pub stop: Option<Arc<AtomicBool>>,
 }
 
 /// Progress information passed to the callback.
@@ -69,6 +114,12 @@ pub enum RunEvent {
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct Checkpoint {
+    /// [`crate::provenance::config_hash`] of the configuration that wrote it.
+    #[serde(default)]
+    config_hash: Option<String>,
+    /// [`crate::provenance::canonical_config`] of that configuration (for the list of differing fields).
+    #[serde(default)]
+    config: Option<String>,
     scene: SceneState,
     series: TimeSeries,
     pvd: PvdCollection,
@@ -122,15 +173,21 @@ pub fn prerelaxed_shape(
     );
     let key = format!("{:016x}", fnv1a(key_src.as_bytes()));
     let path = cache_dir.join(format!("prerelaxed_{key}.json"));
-    if let Ok(text) = std::fs::read_to_string(&path)
-        && let Ok(v) = serde_json::from_str::<Vec<[f64; 2]>>(&text)
-    {
-        events(RunEvent::Message(format!(
-            "pre-relaxed {:?} cell from cache {}",
-            cell.shape,
-            path.display()
-        )));
-        return Ok(Some(v.iter().map(|p| Pt2::new(p[0], p[1])).collect()));
+    if path.exists() {
+        match read_cached_shape(&path) {
+            Ok(v) => {
+                events(RunEvent::Message(format!(
+                    "pre-relaxed {:?} cell from cache {}",
+                    cell.shape,
+                    path.display()
+                )));
+                return Ok(Some(v));
+            }
+            Err(why) => events(RunEvent::Message(format!(
+                "pre-relaxation cache {} is corrupt ({why}): recomputing it",
+                path.display()
+            ))),
+        }
     }
     events(RunEvent::Message(format!(
         "pre-relaxing a {:?} cell for t·u_max/H = {} to make the {:?} shape",
@@ -150,6 +207,266 @@ pub fn prerelaxed_shape(
     })?;
     write_atomic(&path, text.as_bytes())?;
     Ok(Some(rel))
+}
+
+/// Reads a cached pre-relaxed outline: a JSON array of at least 3 finite `[x, y]` points.
+fn read_cached_shape(path: &Path) -> Result<Vec<Pt2>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let v: Vec<[f64; 2]> = serde_json::from_str(&text).map_err(|e| e.to_string())?;
+    if v.len() < 3 {
+        return Err(format!("{} points, need at least 3", v.len()));
+    }
+    if v.iter().flatten().any(|x| !x.is_finite()) {
+        return Err("non-finite coordinates".into());
+    }
+    Ok(v.iter().map(|p| Pt2::new(p[0], p[1])).collect())
+}
+
+/// Flattens a TOML document into `(dotted key, value)` pairs, floats in scientific notation (arrays of
+/// scalars stay one value).
+pub fn flatten_toml(text: &str) -> Result<std::collections::BTreeMap<String, String>, String> {
+    fn walk(prefix: &str, v: &toml::Value, out: &mut std::collections::BTreeMap<String, String>) {
+        match v {
+            toml::Value::Table(t) => {
+                for (k, x) in t {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    walk(&key, x, out);
+                }
+            }
+            toml::Value::Float(x) => {
+                out.insert(prefix.to_string(), crate::error::sci(*x));
+            }
+            toml::Value::Array(a) => {
+                let items: Vec<String> = a
+                    .iter()
+                    .map(|x| match x {
+                        toml::Value::Float(f) => crate::error::sci(*f),
+                        o => o.to_string(),
+                    })
+                    .collect();
+                out.insert(prefix.to_string(), format!("[{}]", items.join(", ")));
+            }
+            other => {
+                out.insert(prefix.to_string(), other.to_string());
+            }
+        }
+    }
+    let t: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+    let mut out = std::collections::BTreeMap::new();
+    walk("", &toml::Value::Table(t), &mut out);
+    Ok(out)
+}
+
+/// The fields that differ between two configurations (TOML texts), as
+/// `` `cell.ca`: 1e-3 (<old_label>) vs 2e-3 (now) `` lines, in key order; `(absent)` for a missing key.
+///
+/// # Errors
+/// The parser message if either text is not TOML.
+pub fn config_diff(old: &str, new: &str, old_label: &str) -> Result<Vec<String>, String> {
+    let a = flatten_toml(old)?;
+    let b = flatten_toml(new)?;
+    let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+    Ok(keys
+        .into_iter()
+        .filter(|k| a.get(*k) != b.get(*k))
+        .map(|k| {
+            format!(
+                "`{k}`: {} ({old_label}) vs {} (now)",
+                a.get(k).map_or("(absent)", String::as_str),
+                b.get(k).map_or("(absent)", String::as_str)
+            )
+        })
+        .collect())
+}
+
+fn diff_list(d: &[String]) -> String {
+    const MAX: usize = 12;
+    let mut s = d.iter().take(MAX).cloned().collect::<Vec<_>>().join("; ");
+    if d.len() > MAX {
+        s.push_str(&format!("; and {} more", d.len() - MAX));
+    }
+    s
+}
+
+/// Whether `dir` holds outputs of a run (any of [`RUN_OUTPUTS`] or a VTK frame).
+pub fn holds_run(dir: &Path) -> bool {
+    RUN_OUTPUTS.iter().any(|f| dir.join(f).exists()) || !vtk_frames(dir).is_empty()
+}
+
+/// The VTK frames `vtk/fluid_<n>.vti` and `vtk/bodies_<n>.vtp` in `dir` with their index `n`.
+fn vtk_frames(dir: &Path) -> Vec<(usize, PathBuf)> {
+    let Ok(rd) = std::fs::read_dir(dir.join("vtk")) else {
+        return Vec::new();
+    };
+    rd.flatten()
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let stem = name
+                .strip_prefix("fluid_")
+                .or_else(|| name.strip_prefix("bodies_"))?;
+            let idx = stem.split('.').next()?.parse::<usize>().ok()?;
+            Some((idx, e.path()))
+        })
+        .collect()
+}
+
+/// Removes the outputs of a run from `dir`: the files of [`RUN_OUTPUTS`], their `.tmp` leftovers and the VTK
+/// frames (and `vtk/` if it is then empty). Other files are left alone.
+///
+/// # Errors
+/// [`CasesError::Io`] naming the file that could not be removed.
+pub fn clear_run_outputs(dir: &Path) -> Result<(), CasesError> {
+    let rm = |p: &Path| match std::fs::remove_file(p) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(CasesError::io(p, e)),
+    };
+    for f in RUN_OUTPUTS {
+        rm(&dir.join(f))?;
+        rm(&dir.join(format!("{f}.tmp")))?;
+    }
+    for (_, p) in vtk_frames(dir) {
+        rm(&p)?;
+    }
+    let _ = std::fs::remove_dir(dir.join("vtk"));
+    Ok(())
+}
+
+/// How a run starts, decided before anything is written.
+enum Start {
+    Fresh,
+    Resume(Box<Checkpoint>),
+    Finished(Summary),
+}
+
+fn refused(path: &Path, reason: String) -> CasesError {
+    CasesError::Refused {
+        path: path.to_path_buf(),
+        reason,
+    }
+}
+
+/// Decides how the run in `out` starts (see the module docs); clears stale outputs when starting afresh.
+fn plan_start(
+    cfg: &SceneConfig,
+    conv: &lbm_core::units::UnitConverter,
+    out: &RunOutput,
+    opts: &RunOptions,
+    events: &mut dyn FnMut(RunEvent),
+) -> Result<Start, CasesError> {
+    let hash = crate::provenance::config_hash(cfg)?;
+    let canonical = crate::provenance::canonical_config(cfg)?;
+    let dir = out.root();
+    let ckpt_path = out.path(CHECKPOINT_FILE);
+    if opts.resume && !opts.force && ckpt_path.is_file() {
+        let text = std::fs::read_to_string(&ckpt_path)
+            .map_err(|e| refused(&ckpt_path, format!("cannot read the checkpoint: {e}")))?;
+        let ck: Checkpoint = serde_json::from_str(&text).map_err(|e| {
+            refused(
+                &ckpt_path,
+                format!("not a readable checkpoint ({e}); delete it, or run with --force to start afresh"),
+            )
+        })?;
+        let (Some(ck_hash), Some(ck_cfg)) = (&ck.config_hash, &ck.config) else {
+            return Err(refused(
+                &ckpt_path,
+                "the checkpoint carries no configuration hash (written by an older version): it cannot be                  matched to this configuration; run with --force to start afresh"
+                    .into(),
+            ));
+        };
+        if *ck_hash != hash {
+            let diff = config_diff(ck_cfg, &canonical, "checkpoint")
+                .map_err(|e| refused(&ckpt_path, format!("checkpoint configuration unreadable: {e}")))?;
+            let others: Vec<String> = diff
+                .iter()
+                .filter(|d| !d.starts_with("`run.t_end`"))
+                .cloned()
+                .collect();
+            if !others.is_empty() || diff.is_empty() {
+                return Err(refused(
+                    &ckpt_path,
+                    format!(
+                        "the checkpoint was written by another configuration; fields differ: {}. Resume with the                          checkpoint's configuration (config.toml), choose another --out, or run with --force to                          start afresh",
+                        diff_list(&others)
+                    ),
+                ));
+            }
+            let total = crate::table::total_steps(cfg, conv);
+            if total < ck.scene.step {
+                return Err(CasesError::range(
+                    "run.t_end",
+                    crate::error::sci(cfg.run.t_end),
+                    format!(
+                        "ends at step {total}, before the checkpoint's step {} in {}; give a run.t_end at least as                          long as the checkpoint's time",
+                        ck.scene.step,
+                        ckpt_path.display()
+                    ),
+                ));
+            }
+            events(RunEvent::Message(format!(
+                "resuming with a changed run.t_end ({})",
+                diff_list(&diff)
+            )));
+        }
+        return Ok(Start::Resume(Box::new(ck)));
+    }
+    if holds_run(dir) {
+        let owner = std::fs::read_to_string(out.path(OWNER_FILE))
+            .ok()
+            .map(|t| t.trim().to_string());
+        if opts.force {
+            events(RunEvent::Message(format!(
+                "--force: removing the run outputs in {}",
+                dir.display()
+            )));
+        } else if owner.as_deref() == Some(hash.as_str()) {
+            if opts.resume && out.is_finished() {
+                events(RunEvent::Message(format!(
+                    "{} holds the finished run of this configuration: nothing to resume (--force reruns it)",
+                    dir.display()
+                )));
+                return Ok(Start::Finished(out.read_summary()?));
+            }
+            events(RunEvent::Message(if opts.resume {
+                format!(
+                    "--resume: no {CHECKPOINT_FILE} in {}, starting from step 0",
+                    dir.display()
+                )
+            } else {
+                format!(
+                    "replacing the earlier run of this configuration in {}",
+                    dir.display()
+                )
+            }));
+        } else {
+            let fields = std::fs::read_to_string(out.path("config.toml"))
+                .ok()
+                .and_then(|old| config_diff(&old, &canonical, "directory").ok())
+                .filter(|d| !d.is_empty())
+                .map_or_else(
+                    || "its configuration is unknown (no config.hash marker)".to_string(),
+                    |d| format!("fields differ: {}", diff_list(&d)),
+                );
+            return Err(refused(
+                dir,
+                format!(
+                    "holds a run of another configuration ({fields}); choose another --out, or run with --force to                      remove its run outputs first"
+                ),
+            ));
+        }
+        clear_run_outputs(dir)?;
+    } else if opts.resume {
+        events(RunEvent::Message(format!(
+            "--resume: no {CHECKPOINT_FILE} in {}, starting from step 0",
+            dir.display()
+        )));
+    }
+    Ok(Start::Fresh)
 }
 
 fn write_vtk(
@@ -231,6 +548,12 @@ pub fn run_case(
     let table = ParameterTable::new(cfg, &conv)?;
     events(RunEvent::Table(table.to_markdown()));
     let out = RunOutput::new(&opts.out_dir);
+    let start = plan_start(cfg, &conv, &out, opts, events)?;
+    if let Start::Finished(s) = start {
+        return Ok(s);
+    }
+    let hash = crate::provenance::config_hash(cfg)?;
+    write_atomic(&out.path(OWNER_FILE), format!("{hash}\n").as_bytes())?;
     out.write_config(cfg)?;
     out.write_table(&table)?;
     let cache = opts.cache_dir.clone().unwrap_or_else(|| {
@@ -265,17 +588,21 @@ pub fn run_case(
     let mut pvd = PvdCollection::default();
     let mut snapshots: Vec<(f64, Vec<Vec<[f64; 2]>>)> = Vec::new();
     let ckpt_path = out.path(CHECKPOINT_FILE);
-    if opts.resume && ckpt_path.is_file() {
-        let text =
-            std::fs::read_to_string(&ckpt_path).map_err(|e| CasesError::io(&ckpt_path, e))?;
-        let ck: Checkpoint = serde_json::from_str(&text).map_err(|e| CasesError::Parse {
-            origin: ckpt_path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        scene.restore(ck.scene)?;
+    if let Start::Resume(ck) = start {
+        let ck = *ck;
+        scene
+            .restore(ck.scene)
+            .map_err(|e| refused(&ckpt_path, format!("cannot restore the checkpoint: {e}")))?;
         series = ck.series;
         pvd = ck.pvd;
         snapshots = ck.snapshots;
+        // frames written after the checkpoint (before an interruption) are rewritten or, past the end, removed
+        let next = pvd.entries.iter().filter(|e| e.1 == 0).count();
+        for (i, p) in vtk_frames(out.root()) {
+            if i >= next {
+                let _ = std::fs::remove_file(p);
+            }
+        }
         events(RunEvent::Message(format!(
             "resumed at step {} (t·u_max/H = {:.4})",
             scene.steps(),
@@ -286,7 +613,10 @@ pub fn run_case(
         snapshots.push((0.0, to_pairs(&scene.outlines())));
         if vtk_every.is_some() {
             scene.refresh_fields();
-            write_vtk(&scene, &out, 0, &mut pvd)?;
+            if let Err(e) = write_vtk(&scene, &out, 0, &mut pvd) {
+                let _ = out.write_time_series(&series);
+                return Err(e);
+            }
         }
     }
     let started = Instant::now();
@@ -319,19 +649,40 @@ pub fn run_case(
         if n.is_multiple_of(snap_every) || n == total {
             snapshots.push((scene.t_star(), to_pairs(&scene.outlines())));
         }
-        if let Some(v) = vtk_every
-            && (n.is_multiple_of(v) || n == total)
-        {
-            let index = pvd.entries.iter().filter(|e| e.1 == 0).count();
-            scene.refresh_fields();
-            write_vtk(&scene, &out, index, &mut pvd)?;
+        let written = (|| {
+            if let Some(v) = vtk_every
+                && (n.is_multiple_of(v) || n == total)
+            {
+                let index = pvd.entries.iter().filter(|e| e.1 == 0).count();
+                scene.refresh_fields();
+                write_vtk(&scene, &out, index, &mut pvd)?;
+            }
+            if let Some(c) = ckpt_every
+                && n.is_multiple_of(c)
+                && n < total
+            {
+                write_checkpoint(cfg, &out, &scene, &series, &pvd, &snapshots)?;
+                out.write_time_series(&series)?;
+            }
+            Ok::<(), CasesError>(())
+        })();
+        if let Err(e) = written {
+            // an output failure (disk full, VTK) keeps the computed time series readable
+            let _ = out.write_time_series(&series);
+            return Err(e);
         }
-        if let Some(c) = ckpt_every
-            && n.is_multiple_of(c)
-            && n < total
+        if n < total
+            && opts
+                .stop
+                .as_ref()
+                .is_some_and(|s| s.load(Ordering::Relaxed))
         {
-            write_checkpoint(&out, &scene, &series, &pvd, &snapshots)?;
+            write_checkpoint(cfg, &out, &scene, &series, &pvd, &snapshots)?;
             out.write_time_series(&series)?;
+            return Err(CasesError::Interrupted {
+                step: n,
+                t_star: scene.t_star(),
+            });
         }
         if n.is_multiple_of(report_every) || n == stop {
             events(RunEvent::Progress(Progress {
@@ -367,7 +718,7 @@ pub fn run_case(
     }
     if scene.steps() < total {
         // interrupted on purpose (max_steps): leave a checkpoint, no summary
-        write_checkpoint(&out, &scene, &series, &pvd, &snapshots)?;
+        write_checkpoint(cfg, &out, &scene, &series, &pvd, &snapshots)?;
         return Ok(summary);
     }
     if cfg.output.png {
@@ -407,6 +758,7 @@ fn write_shapes(
 }
 
 fn write_checkpoint(
+    cfg: &SceneConfig,
     out: &RunOutput,
     scene: &Scene,
     series: &TimeSeries,
@@ -414,6 +766,8 @@ fn write_checkpoint(
     snapshots: &[(f64, Vec<Vec<[f64; 2]>>)],
 ) -> Result<(), CasesError> {
     let ck = Checkpoint {
+        config_hash: Some(crate::provenance::config_hash(cfg)?),
+        config: Some(crate::provenance::canonical_config(cfg)?),
         scene: scene.state(),
         series: series.clone(),
         pvd: pvd.clone(),
@@ -431,26 +785,58 @@ fn write_checkpoint(
 pub enum CaseOutcome {
     /// Run now.
     Done(Summary),
-    /// Skipped: `summary.json` already present.
+    /// Skipped: `summary.json` present and the directory's [`OWNER_FILE`] hash equals the case's.
     Skipped(Summary),
+    /// Run again because the finished or interrupted case in its directory was of another configuration
+    /// (the reason lists the fields that differ).
+    Recomputed(Summary, String),
     /// Failed with this error.
     Failed(CasesError),
 }
 
-/// Runs sweep cases under `root/<case>/` with at most `parallel` at once (rayon), skipping finished cases.
-/// Cases run with a serial fluid kernel (the parallelism is across cases). Resumes interrupted cases from their
-/// checkpoints.
+/// Runs sweep cases under `root/<case>/` with at most `parallel` at once (rayon), skipping finished cases of the
+/// same configuration ([`OWNER_FILE`] hash equal to the case's). Cases run with a serial fluid kernel (the
+/// parallelism is across cases). Resumes interrupted cases from their checkpoints; a case directory of another
+/// configuration (finished or not) is cleared and recomputed ([`CaseOutcome::Recomputed`]).
 pub fn run_sweep(
     cases: &[SceneConfig],
     root: &Path,
     parallel: usize,
     on_case: &(dyn Fn(&str, &CaseOutcome) + Sync),
 ) -> Vec<(String, CaseOutcome)> {
+    run_sweep_with_stop(cases, root, parallel, None, on_case)
+}
+
+/// [`run_sweep`] with an interruption flag passed to every case ([`RunOptions::stop`]).
+pub fn run_sweep_with_stop(
+    cases: &[SceneConfig],
+    root: &Path,
+    parallel: usize,
+    stop: Option<Arc<AtomicBool>>,
+    on_case: &(dyn Fn(&str, &CaseOutcome) + Sync),
+) -> Vec<(String, CaseOutcome)> {
     use rayon::prelude::*;
     let work = |c: &SceneConfig| -> (String, CaseOutcome) {
         let dir = root.join(&c.name);
         let out = RunOutput::new(&dir);
-        let outcome = if out.is_finished() {
+        let hash = crate::provenance::config_hash(c).ok();
+        let owner = std::fs::read_to_string(out.path(OWNER_FILE))
+            .ok()
+            .map(|t| t.trim().to_string());
+        let same = hash.is_some() && owner == hash;
+        // a directory of another configuration is recomputed from scratch, saying which fields changed
+        let changed = (!same && holds_run(&dir)).then(|| {
+            let now = crate::provenance::canonical_config(c).unwrap_or_default();
+            std::fs::read_to_string(out.path("config.toml"))
+                .ok()
+                .and_then(|old| config_diff(&old, &now, "before").ok())
+                .filter(|d| !d.is_empty())
+                .map_or_else(
+                    || "configuration changed (no matching config.hash)".to_string(),
+                    |d| format!("configuration changed: {}", diff_list(&d)),
+                )
+        });
+        let outcome = if same && out.is_finished() {
             match out.read_summary() {
                 Ok(s) => CaseOutcome::Skipped(s),
                 Err(e) => CaseOutcome::Failed(e),
@@ -463,10 +849,13 @@ pub fn run_sweep(
                 cache_dir: Some(root.join(".cache")),
                 max_steps: None,
                 profile: false,
+                force: changed.is_some(),
+                stop: stop.clone(),
             };
-            match run_case(c, &opts, &mut |_| {}) {
-                Ok(s) => CaseOutcome::Done(s),
-                Err(e) => CaseOutcome::Failed(e),
+            match (run_case(c, &opts, &mut |_| {}), changed) {
+                (Ok(s), None) => CaseOutcome::Done(s),
+                (Ok(s), Some(why)) => CaseOutcome::Recomputed(s, why),
+                (Err(e), _) => CaseOutcome::Failed(e),
             }
         };
         on_case(&c.name, &outcome);
@@ -535,14 +924,14 @@ pub fn write_sweep_overview(
     );
     for (name, o) in results {
         match o {
-            CaseOutcome::Done(s) | CaseOutcome::Skipped(s) => {
+            CaseOutcome::Done(s) | CaseOutcome::Skipped(s) | CaseOutcome::Recomputed(s, _) => {
                 let _ = writeln!(
                     csv,
                     "{name},{},{},{},{},{},{},{},{},{},{:.1},,",
-                    if matches!(o, CaseOutcome::Done(_)) {
-                        "done"
-                    } else {
-                        "skipped"
+                    match o {
+                        CaseOutcome::Done(_) => "done",
+                        CaseOutcome::Recomputed(..) => "recomputed",
+                        _ => "skipped",
                     },
                     opt(s.delta_p_max),
                     opt(s.t_delta_p_max),
@@ -570,7 +959,9 @@ pub fn write_sweep_overview(
         let bars: Vec<crate::output::plot::OverviewBar> = results
             .iter()
             .map(|(name, o)| match o {
-                CaseOutcome::Done(s) | CaseOutcome::Skipped(s) => (name.clone(), get(s)),
+                CaseOutcome::Done(s) | CaseOutcome::Skipped(s) | CaseOutcome::Recomputed(s, _) => {
+                    (name.clone(), get(s))
+                }
                 CaseOutcome::Failed(_) => (format!("{name} [failed]"), None),
             })
             .collect();
@@ -585,7 +976,7 @@ pub fn write_sweep_overview(
     Ok(())
 }
 
-/// Whether a run directory holds a finished run.
+/// Whether a run directory holds a finished run (its `summary.json`; see [`OWNER_FILE`] for whose).
 pub fn is_finished(dir: &Path) -> bool {
     dir.join(SUMMARY_FILE).is_file()
 }

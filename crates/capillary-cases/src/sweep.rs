@@ -53,7 +53,8 @@ pub struct SweepConfig {
     /// Number of cases run at once (default: the number of rayon threads).
     #[serde(default)]
     pub parallel_cases: Option<usize>,
-    /// Groups.
+    /// Groups (at least one; an empty sweep is refused by [`SweepConfig::expand`]).
+    #[serde(default)]
     pub group: Vec<SweepGroup>,
 }
 
@@ -119,6 +120,14 @@ impl SweepConfig {
     /// [`CasesError::OutOfRange`]/[`CasesError::Inconsistent`] from validation of a case (prefixed by its name),
     /// [`CasesError::UnknownScene`] for a missing base.
     pub fn expand(&self, dir: Option<&Path>) -> Result<Vec<SceneConfig>, CasesError> {
+        crate::config::validate_name("name", &self.name)?;
+        if self.parallel_cases == Some(0) {
+            return Err(CasesError::range(
+                "parallel_cases",
+                0,
+                "an integer >= 1 (cases run at once)",
+            ));
+        }
         let mut out = Vec::new();
         for g in &self.group {
             let (base_text, base_name) = match scenes::find(&g.base) {
@@ -166,6 +175,12 @@ impl SweepConfig {
                     .map_err(|e| CasesError::Inconsistent(format!("sweep case {name}: {e}")))?;
                 out.push(cfg);
             }
+        }
+        if out.is_empty() {
+            return Err(CasesError::Inconsistent(format!(
+                "sweep `{}` has no cases: add a [[group]] with a `base` scene",
+                self.name
+            )));
         }
         let mut names: Vec<&str> = out.iter().map(|c| c.name.as_str()).collect();
         names.sort_unstable();

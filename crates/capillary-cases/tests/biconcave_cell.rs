@@ -172,6 +172,7 @@ fn a_run_that_fails_says_when_and_which_body_and_leaves_its_time_series() {
         cache_dir: None,
         max_steps: None,
         profile: false,
+        ..RunOptions::default()
     };
     let e = run_case(&cfg, &opts, &mut |_| {}).unwrap_err();
     let msg = e.to_string();

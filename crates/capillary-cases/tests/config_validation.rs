@@ -38,7 +38,7 @@ fn unknown_keys_are_rejected_with_their_name() {
 fn particle_touching_or_overlapping_the_wall_is_rejected() {
     let e = err_of(|c| c.particle.as_mut().unwrap().phys_gap = -1e-8);
     assert!(
-        e.contains("particle.phys_gap") && e.contains("-0.00000001"),
+        e.contains("particle.phys_gap") && e.contains("-1e-8"),
         "{e}"
     );
     assert!(e.contains("overlapping the wall"), "{e}");
@@ -50,7 +50,7 @@ fn particle_touching_or_overlapping_the_wall_is_rejected() {
 fn cell_wider_than_the_channel_is_rejected() {
     let e = err_of(|c| c.cell.as_mut().unwrap().phys_diameter = 8e-6);
     assert!(
-        e.contains("cell.phys_diameter") && e.contains("0.000008") && e.contains("channel width"),
+        e.contains("cell.phys_diameter") && e.contains("8e-6") && e.contains("channel width"),
         "{e}"
     );
     let e = err_of(|c| c.cell.as_mut().unwrap().phys_center = [5e-6, 3.0e-6]);
@@ -78,7 +78,10 @@ fn lattice_limits_are_enforced() {
         c.lattice.u_max_lattice = Some(0.1);
         c.lattice.simulated_re = Some(5.0);
     });
-    assert!(e.contains("Mach") && e.contains("0.1"), "{e}");
+    assert!(
+        e.contains("Mach") && (e.contains("0.1") || e.contains("1e-1")),
+        "{e}"
+    );
     let e = err_of(|c| c.lattice.n_h = 4);
     assert!(e.contains("lattice.n_h") && e.contains("[8, 1000]"), "{e}");
     let e = err_of(|c| {
@@ -162,4 +165,217 @@ fn table_carries_the_physics_md_numbers() {
     assert!(md.contains("lattice Mach") && md.contains("| ok |"), "{md}");
     let csv = t.to_csv();
     assert!(csv.lines().count() == t.rows.len() + t.stability.len() + 1);
+}
+
+/// No run of more than 7 digits in a message (numbers in scientific notation, at most 6 significant digits).
+fn assert_short_numbers(e: &str) {
+    let mut run = 0;
+    for c in e.chars() {
+        run = if c.is_ascii_digit() { run + 1 } else { 0 };
+        assert!(run <= 7, "a number with more than 7 digits in: {e}");
+    }
+}
+
+/// issue 21 items 5 and 6: every value `info` used to accept (or blame on another field) is refused up front,
+/// naming the user's field with its value in scientific notation.
+#[test]
+fn validation_gaps_name_the_users_field_in_scientific_notation() {
+    use capillary_cases::config::RateLawKind;
+    let cases: Vec<(&str, &str, Box<dyn Fn(&mut SceneConfig)>)> = vec![
+        (
+            "`contact.phys_particle_wall_range` = NaN",
+            "in [0,",
+            Box::new(|c| c.contact.phys_particle_wall_range = f64::NAN),
+        ),
+        (
+            "`contact.phys_particle_wall_range` = -1e-6",
+            "in [0,",
+            Box::new(|c| c.contact.phys_particle_wall_range = -1e-6),
+        ),
+        (
+            "`adhesion.phys_kbt` = 1e-300",
+            "[1e-24, 1e-18] J",
+            Box::new(|c| c.adhesion.as_mut().unwrap().phys_kbt = 1e-300),
+        ),
+        (
+            "`adhesion.phys_kbt` = 1e300",
+            "[1e-24, 1e-18] J",
+            Box::new(|c| c.adhesion.as_mut().unwrap().phys_kbt = 1e300),
+        ),
+        (
+            "`channel.phys_rho` = 1e300",
+            "[1e-1, 1e5] kg/m³",
+            Box::new(|c| c.channel.phys_rho = 1e300),
+        ),
+        (
+            "`adhesion.phys_gamma` = 1e300",
+            "(0, 1e-7] m",
+            Box::new(|c| {
+                let a = c.adhesion.as_mut().unwrap();
+                a.rate_law = RateLawKind::Bell;
+                a.phys_gamma = 1e300;
+            }),
+        ),
+        (
+            "`contact.repulsion_strength` = 1e300",
+            "[0, 1e-2]",
+            Box::new(|c| c.contact.repulsion_strength = 1e300),
+        ),
+        (
+            "`cell.density_ratio` = 1e-300",
+            "[1e-2, 100]",
+            Box::new(|c| c.cell.as_mut().unwrap().density_ratio = 1e-300),
+        ),
+        (
+            "`channel.phys_nu` = 1e300",
+            "[1e-9, 1e-1] m²/s",
+            Box::new(|c| c.channel.phys_nu = 1e300),
+        ),
+        (
+            "`channel.phys_u_max` = 1e-300",
+            "[1e-9, 1e2] m/s",
+            Box::new(|c| c.channel.phys_u_max = 1e-300),
+        ),
+        (
+            "`adhesion.kf_over_kr0` = 1e300",
+            "(0, 1e12]",
+            Box::new(|c| c.adhesion.as_mut().unwrap().kf_over_kr0 = 1e300),
+        ),
+    ];
+    for (named, range, edit) in cases {
+        let e = err_of(edit);
+        assert!(e.contains(named), "expected {named} in: {e}");
+        assert!(e.contains(range), "expected the range {range} in: {e}");
+        assert_short_numbers(&e);
+    }
+}
+
+/// Derived lattice numbers are reported as derived, with the user's field and its value.
+#[test]
+fn derived_numbers_are_reported_as_derived_under_the_users_field() {
+    // within its own range, an affinity of 1e7 makes k_f0 Δt = 1e8 1/s · 4.3e-8 s ≈ 4.3 > 0.5
+    let e = err_of(|c| c.adhesion.as_mut().unwrap().kf_over_kr0 = 1e7);
+    assert!(
+        e.contains("`adhesion.phys_k_r0` = 1e1")
+            && e.contains("kf_over_kr0 = 1e7")
+            && e.contains("k_f0 Δt (derived)"),
+        "{e}"
+    );
+    assert_short_numbers(&e);
+    // k_BT = 1e-23 J is in range, but the Dembo exponent σ(y_cr − λ)²/(2k_BT) at the cut-off is
+    // 1.92e-4 · (12.5e-9)² / 2e-23 ≈ 1.5e3 > 200
+    let e = err_of(|c| c.adhesion.as_mut().unwrap().phys_kbt = 1e-23);
+    assert!(
+        e.contains("`adhesion.phys_kbt` = 1e-23") && e.contains("Dembo exponent") && e.contains("(derived)"),
+        "{e}"
+    );
+    // a stiff membrane: the explicit K_s limit, reported under cell.ca with its value
+    let e = err_of(|c| c.cell.as_mut().unwrap().ca = 1e-5);
+    assert!(
+        e.contains("`cell.ca` = 1e-5") && e.contains("(derived)") && e.contains("K_s"),
+        "{e}"
+    );
+    assert_short_numbers(&e);
+}
+
+/// issue 21 item 7: the memory a scene allocates is estimated and refused above the limit, before anything runs.
+#[test]
+fn memory_estimate_refuses_a_grid_above_the_limit() {
+    use capillary_cases::config::{FLUID_BYTES_PER_NODE, memory_limit};
+    let mut c = default_cfg();
+    c.lattice.n_h = 1000;
+    c.channel.length_ratio = 100.0;
+    let conv = c.converter().unwrap();
+    let need = c.memory_estimate(&conv);
+    // 100 001 × 1001 nodes; one D2Q9 population buffer is 72 B per node = 7.2 GB (the single allocation that
+    // aborted in the issue), and the fluid alone holds two of them plus its fields
+    let nodes = 100_001u64 * 1001;
+    assert!(
+        need >= nodes * FLUID_BYTES_PER_NODE && nodes * 72 > 7_200_000_000,
+        "estimate {need} B below the fluid's {} B",
+        nodes * FLUID_BYTES_PER_NODE
+    );
+    let e = c
+        .validate_memory(&conv, 2 << 30)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`lattice.n_h` = 1000") && e.contains("GB") && e.contains("memory limit"),
+        "{e}"
+    );
+    // the registered scenes fit in 100 MB; the machine's limit is positive
+    let d = default_cfg();
+    let conv = d.converter().unwrap();
+    assert!(d.memory_estimate(&conv) < 100_000_000);
+    d.validate_memory(&conv, 100_000_000).unwrap();
+    assert!(memory_limit() > 0);
+}
+
+fn lattice_of(lattice: &str) -> Result<SceneConfig, String> {
+    SceneConfig::from_toml_str(
+        &format!("name = \"t\"\nscene = \"channel_poiseuille\"\n[lattice]\n{lattice}\n"),
+        "t.toml",
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// issue 21 item 9: `[lattice] tau = 1.0` alone runs at the physical Re, as documented, and every documented
+/// combination can be written in TOML and round-trips through `config.toml`.
+#[test]
+fn every_documented_lattice_combination_is_writable_and_means_what_the_docs_say() {
+    use lbm_core::units::LatticeChoice as L;
+    let cases = [
+        ("n_h = 30", L::TauAndReynolds { tau: 1.0, reynolds: 0.1 }),
+        ("tau = 0.8", L::Tau { tau: 0.8 }),
+        ("simulated_re = 0.05", L::TauAndReynolds { tau: 1.0, reynolds: 0.05 }),
+        ("tau = 0.9\nsimulated_re = 0.2", L::TauAndReynolds { tau: 0.9, reynolds: 0.2 }),
+        (
+            "u_max_lattice = 0.01\nsimulated_re = 0.1",
+            L::VelocityAndReynolds { u_max: 0.01, reynolds: 0.1 },
+        ),
+    ];
+    for (text, want) in cases {
+        let c = lattice_of(text).unwrap();
+        assert_eq!(c.lattice.choice().unwrap(), want, "[lattice] {text}");
+        let back = SceneConfig::from_toml_str(&c.to_toml_string().unwrap(), "back").unwrap();
+        assert_eq!(back, c, "[lattice] {text} round-trips");
+    }
+    // τ alone: the simulated Reynolds number is the physical one, u_max H/ν = 1.6e-3 · 7.5e-6 / 1.2e-6 = 1e-2
+    let c = lattice_of("tau = 1.0").unwrap();
+    let conv = c.converter().unwrap();
+    let re_sim = conv.u_max() * conv.n_h() as f64 / conv.nu();
+    assert!((re_sim - 1e-2).abs() < 1e-12, "simulated Re {re_sim} ≠ physical 1e-2");
+    for bad in ["u_max_lattice = 0.01", "tau = 1.0\nu_max_lattice = 0.01\nsimulated_re = 0.1"] {
+        let e = lattice_of(bad).unwrap().validate().unwrap_err().to_string();
+        assert!(e.contains("u_max_lattice") && e.contains("[lattice]"), "{bad}: {e}");
+    }
+}
+
+/// issue 21 item 9: fixed-length arrays refuse extra (or missing) elements.
+#[test]
+fn fixed_length_arrays_refuse_extra_elements() {
+    for center in ["[5e-6, 3.75e-6, \"junk\", true]", "[5e-6, 3.75e-6, 1e-6]", "[5e-6]"] {
+        let text = DEFAULT_SCENE_TOML.replacen(
+            "phys_center = [5.0e-6, 3.75e-6]",
+            &format!("phys_center = {center}"),
+            1,
+        );
+        assert_ne!(text, DEFAULT_SCENE_TOML, "the edit must apply");
+        let e = SceneConfig::from_toml_str(&text, "x.toml").unwrap_err().to_string();
+        assert!(e.contains("phys_center"), "{center}: {e}");
+    }
+}
+
+/// issue 21 item 8: names that would leave the output root are refused.
+#[test]
+fn scene_names_that_escape_the_output_root_are_refused() {
+    for name in ["..", "../x", ".", "/tmp/x", "", "a/b", ".cache", "a\\b"] {
+        let e = err_of(|c| c.name = name.to_string());
+        assert!(e.contains("`name`") && e.contains("not starting with"), "{name:?}: {e}");
+    }
+    for ok in ["case_1", "h-b.0.25"] {
+        let mut c = default_cfg();
+        c.name = ok.into();
+        c.validate().unwrap();
+    }
 }

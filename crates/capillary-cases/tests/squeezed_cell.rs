@@ -47,6 +47,7 @@ fn squeezed(
         cache_dir: None,
         max_steps: None,
         profile: false,
+        ..RunOptions::default()
     };
     let r = run_case(&cfg, &opts, &mut |_| {}).map(|s| s.delta_p_max.unwrap_or(f64::NAN));
     let _ = std::fs::remove_dir_all(&dir);
