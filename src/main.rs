@@ -35,9 +35,6 @@
 //! | 130 | interrupted by SIGINT or SIGTERM: the current step was finished, a checkpoint and the time series written (continue with `--resume`) |
 
 use anyhow::{Context, Result, bail};
-use std::io::Write as _;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use capillary_cases::config::SceneConfig;
 use capillary_cases::run::{CaseOutcome, RunEvent, RunOptions, run_case};
 use capillary_cases::scenes::{self, SCENES};
@@ -45,7 +42,10 @@ use capillary_cases::sweep::SweepConfig;
 use capillary_cases::table::ParameterTable;
 use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// What `run` writes, and the exit codes (shown by `--help`).
 const OUTPUTS_HELP: &str = "\
@@ -262,7 +262,9 @@ fn scene_text(arg: Option<&str>) -> Result<(String, String)> {
     };
     let p = Path::new(s);
     if p.is_dir() {
-        return Err(invalid(format!("`{s}` is a directory, not a scene TOML file")));
+        return Err(invalid(format!(
+            "`{s}` is a directory, not a scene TOML file"
+        )));
     }
     if p.is_file() {
         let bytes = std::fs::read(p).map_err(|e| invalid(format!("cannot read `{s}`: {e}")))?;
@@ -285,9 +287,8 @@ fn parse_set(arg: &str) -> Result<(String, toml::Value)> {
     };
     let (k, v) = (k.trim(), v.trim());
     let key_ok = !k.is_empty()
-        && k.split('.').all(|p| {
-            !p.is_empty() && p.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-        });
+        && k.split('.')
+            .all(|p| !p.is_empty() && p.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'));
     if !key_ok {
         return Err(invalid(format!(
             "--set `{arg}`: the key must be a dotted field name such as `cell.ca`"
@@ -306,12 +307,11 @@ fn load_scene(arg: Option<&str>, sets: &[String], preset: Option<&str>) -> Resul
     let cfg = if sets.is_empty() {
         SceneConfig::from_toml_str(&text, &origin)?
     } else {
-        let mut table: toml::Table = toml::from_str(&text).map_err(|e| {
-            capillary_cases::CasesError::Parse {
+        let mut table: toml::Table =
+            toml::from_str(&text).map_err(|e| capillary_cases::CasesError::Parse {
                 origin: origin.clone(),
                 message: e.to_string(),
-            }
-        })?;
+            })?;
         let preset_keys: Vec<String> = preset
             .and_then(|p| {
                 capillary::atlas::presets::presets()

@@ -49,7 +49,10 @@ fn every_bad_scene_of_the_corpus_is_refused_with_its_expected_message() {
             Err(e) => e.to_string(),
             Ok(cfg) => match cfg.validate() {
                 Err(e) => e.to_string(),
-                Ok(_) => panic!("{}: accepted, expected an error with {expect:?}", path.display()),
+                Ok(_) => panic!(
+                    "{}: accepted, expected an error with {expect:?}",
+                    path.display()
+                ),
             },
         };
         assert!(

@@ -150,7 +150,12 @@ fn closed_stdout_is_a_quiet_exit_not_a_panic() {
 /// issue 21 item 1: a full stdout (`> /dev/full`) is a clean error with exit code 1, and `run` writes nothing.
 #[test]
 fn full_stdout_is_a_clean_error() {
-    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
     let out = Command::new(env!("CARGO_BIN_EXE_capillary"))
         .args(["info", "cell_alone"])
         .stdout(full())
@@ -159,7 +164,9 @@ fn full_stdout_is_a_clean_error() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("cannot write to stdout") && err.contains("No space left") && !err.contains("panicked"),
+        err.contains("cannot write to stdout")
+            && err.contains("No space left")
+            && !err.contains("panicked"),
         "{err}"
     );
     let d = tmp("full-run");
@@ -170,7 +177,10 @@ fn full_stdout_is_a_clean_error() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert!(!d.exists(), "nothing written when the table cannot be printed");
+    assert!(
+        !d.exists(),
+        "nothing written when the table cannot be printed"
+    );
 }
 
 /// issue 21 item 9: every invalid input exits 2 — missing file, directory, unknown scene, non-UTF-8 file, a bad
@@ -183,26 +193,41 @@ fn invalid_input_exits_2_and_os_messages_print_once() {
     std::fs::write(&latin1, b"name = \"caf\xe9\"\n").unwrap();
     let missing = d.join("missing.toml");
     for (args, fragment) in [
-        (vec!["info", missing.to_str().unwrap()], "neither a readable file"),
+        (
+            vec!["info", missing.to_str().unwrap()],
+            "neither a readable file",
+        ),
         (vec!["info", d.to_str().unwrap()], "is a directory"),
         (vec!["info", "warp_drive"], "registered scene"),
         (vec!["info", latin1.to_str().unwrap()], "not UTF-8"),
         (vec!["sweep", missing.to_str().unwrap()], "sweep file"),
         (vec!["sweep", "--jobs", "0"], "--jobs 0"),
         (vec!["info", "cell_alone", "--set", "cell.caa=1"], "caa"),
-        (vec!["info", "cell_alone", "--set", "lattice.n_h=4"], "lattice.n_h"),
+        (
+            vec!["info", "cell_alone", "--set", "lattice.n_h=4"],
+            "lattice.n_h",
+        ),
         (vec!["info", "cell_alone", "--set", "nonsense"], "KEY=VALUE"),
     ] {
         let out = capillary(&args);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(fragment), "{args:?}: expected {fragment:?} in {err}");
+        assert!(
+            err.contains(fragment),
+            "{args:?}: expected {fragment:?} in {err}"
+        );
     }
     // a corrupt checkpoint: refused naming the file, exit 2
     let run_dir = d.join("run");
     std::fs::create_dir_all(&run_dir).unwrap();
     std::fs::write(run_dir.join("checkpoint.json"), "{ torn").unwrap();
-    let mut args = vec!["run", "cell_alone", "--resume", "--out", run_dir.to_str().unwrap()];
+    let mut args = vec![
+        "run",
+        "cell_alone",
+        "--resume",
+        "--out",
+        run_dir.to_str().unwrap(),
+    ];
     args.extend(SHORT);
     let out = capillary(&args);
     let err = String::from_utf8_lossy(&out.stderr);
@@ -223,7 +248,11 @@ fn invalid_input_exits_2_and_os_messages_print_once() {
 #[test]
 fn set_dry_run_and_help() {
     let info = capillary(&["info", "cell_alone", "--set", "cell.ca=2e-3"]);
-    assert!(info.status.success(), "{}", String::from_utf8_lossy(&info.stderr));
+    assert!(
+        info.status.success(),
+        "{}",
+        String::from_utf8_lossy(&info.stderr)
+    );
     let base = capillary(&["info", "cell_alone"]);
     assert_ne!(info.stdout, base.stdout, "--set cell.ca changes the table");
     let d = tmp("dry");
@@ -236,17 +265,34 @@ fn set_dry_run_and_help() {
         "--out",
         d.to_str().unwrap(),
     ]);
-    assert!(dry.status.success(), "{}", String::from_utf8_lossy(&dry.stderr));
-    assert_eq!(dry.stdout, info.stdout, "run --dry-run prints what info prints");
+    assert!(
+        dry.status.success(),
+        "{}",
+        String::from_utf8_lossy(&dry.stderr)
+    );
+    assert_eq!(
+        dry.stdout, info.stdout,
+        "run --dry-run prints what info prints"
+    );
     assert!(!d.exists(), "--dry-run writes nothing");
     let help = capillary(&["--help"]);
     let text = String::from_utf8_lossy(&help.stdout);
-    for f in ["summary.json", "timeseries.csv", "checkpoint.json", "config.hash", "Exit codes", "130"] {
+    for f in [
+        "summary.json",
+        "timeseries.csv",
+        "checkpoint.json",
+        "config.hash",
+        "Exit codes",
+        "130",
+    ] {
         assert!(text.contains(f), "--help lacks {f}:\n{text}");
     }
     let run_help = capillary(&["run", "--help"]);
     let text = String::from_utf8_lossy(&run_help.stdout);
-    assert!(text.contains("--set") && text.contains("--dry-run") && text.contains("summary.json"), "{text}");
+    assert!(
+        text.contains("--set") && text.contains("--dry-run") && text.contains("summary.json"),
+        "{text}"
+    );
 }
 
 /// issue 21 item 9: SIGINT finishes the current step, writes a checkpoint and the time series and exits 130;
@@ -289,7 +335,11 @@ fn sigint_checkpoints_and_exits_130() {
         "run.vtk_every=0.0",
         "--resume",
     ]);
-    assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
     assert!(d.join("summary.json").is_file());
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -39,7 +39,11 @@ fn hostile(i: usize) -> Option<toml::Value> {
         11 => V::String("junk".into()),
         12 => V::String("../x".into()),
         13 => V::Boolean(true),
-        14 => V::Array(vec![V::Float(5e-6), V::Float(3.75e-6), V::String("junk".into())]),
+        14 => V::Array(vec![
+            V::Float(5e-6),
+            V::Float(3.75e-6),
+            V::String("junk".into()),
+        ]),
         15 => V::Array(vec![]),
         16 => V::Float(1e3),
         17 => V::Integer(1_000_000),
@@ -73,7 +77,8 @@ fn names_a_field(msg: &str, key: &str) -> bool {
     }
     msg.split('`').skip(1).step_by(2).any(|s| {
         !s.is_empty()
-            && s.chars().all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c))
+            && s.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c))
             && s.chars().next().is_some_and(|c| c.is_ascii_lowercase())
     }) || msg.contains("[lattice]")
         || msg.contains("section")

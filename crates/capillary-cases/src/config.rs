@@ -199,8 +199,12 @@ impl LatticeConfig {
     pub fn choice(&self) -> Result<LatticeChoice, CasesError> {
         match (self.tau, self.simulated_re, self.u_max_lattice) {
             (Some(tau), None, None) => Ok(LatticeChoice::Tau { tau }),
-            (Some(tau), Some(reynolds), None) => Ok(LatticeChoice::TauAndReynolds { tau, reynolds }),
-            (None, Some(reynolds), Some(u_max)) => Ok(LatticeChoice::VelocityAndReynolds { u_max, reynolds }),
+            (Some(tau), Some(reynolds), None) => {
+                Ok(LatticeChoice::TauAndReynolds { tau, reynolds })
+            }
+            (None, Some(reynolds), Some(u_max)) => {
+                Ok(LatticeChoice::VelocityAndReynolds { u_max, reynolds })
+            }
             (tau, re, u) => {
                 let given: Vec<&str> = [
                     tau.map(|_| "tau"),
@@ -870,7 +874,8 @@ impl Default for OutputConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneConfig {
-    /// Case name, used for the output directory `out/<name>/`; `[A-Za-z0-9_.-]+`.
+    /// Case name, used for the output directory `out/<name>/`: 1–200 characters of `[A-Za-z0-9_.-]`, not starting
+    /// with `.` ([`validate_name`]).
     pub name: String,
     /// Registered scene that builds the run.
     pub scene: SceneKind,
@@ -994,7 +999,10 @@ fn parse_bytes(v: &str) -> Option<u64> {
         (i, 'G') => (&v[..i], 1 << 30),
         _ => (v, 1),
     };
-    num.trim().parse::<u64>().ok().map(|n| n.saturating_mul(mul))
+    num.trim()
+        .parse::<u64>()
+        .ok()
+        .map(|n| n.saturating_mul(mul))
 }
 
 /// Formats a byte count for messages (`7.2 GB`).
@@ -1097,7 +1105,12 @@ impl SceneConfig {
             .is_some_and(|p| p.mechanics != ParticleMechanics::Fixed)
     }
 
-    /// Checks every range and the geometry; returns the converter on success.
+    /// Checks every range and the geometry; returns the converter on success. Besides each user field's range it
+    /// checks the derived lattice numbers (Δx, Δt, u_max,lu, ν_lu, τ, the bond stiffness and the rate-law exponents,
+    /// k_f0 Δt, the stability numbers of [`crate::table::stability_numbers`]) for finiteness and range, reporting
+    /// them as derived under the user's field that sets them (`` `adhesion.phys_k_r0` = 1e1 with … gives k_f0 Δt
+    /// (derived) = 4.3 … ``), and the memory estimate against [`memory_limit`]. Numbers in messages are in
+    /// scientific notation with at most 6 significant digits ([`crate::error::sci`]).
     ///
     /// # Errors
     /// [`CasesError::OutOfRange`] naming the field, value and accepted range, [`CasesError::Inconsistent`] for
@@ -1221,7 +1234,7 @@ impl SceneConfig {
             ">= 0 (0 disables)",
         )?;
         let steps = conv.steps_for_convective_time(r.t_end);
-        if !(steps <= 1e9) {
+        if steps.is_nan() || steps > 1e9 {
             return Err(CasesError::range(
                 "run.t_end",
                 sci(r.t_end),
@@ -1356,7 +1369,9 @@ impl SceneConfig {
         if self.output.vtk && self.run.vtk_every > 0.0 {
             per_node += VTK_BYTES_PER_NODE;
         }
-        (nx as u64).saturating_mul(ny as u64).saturating_mul(per_node)
+        (nx as u64)
+            .saturating_mul(ny as u64)
+            .saturating_mul(per_node)
     }
 
     /// Refuses a configuration whose [`SceneConfig::memory_estimate`] exceeds `limit` bytes ([`memory_limit`] in
@@ -1661,27 +1676,21 @@ impl SceneConfig {
             1e3,
             "from channel.phys_rho, channel.phys_nu, channel.phys_height",
         )?;
-        let stretch = a.phys_y_cr - a.phys_rest_length;
-        let exponent = match a.rate_law {
-            RateLawKind::Dembo => {
-                sigma_si * a.sigma_ts_ratio.max(1.0) * stretch * stretch / (2.0 * a.phys_kbt)
-            }
-            RateLawKind::Bell => a.phys_gamma * sigma_si * stretch / a.phys_kbt,
-        };
-        let law = match a.rate_law {
-            RateLawKind::Dembo => "Dembo exponent σ (y_cr − λ)²/(2 k_B T)",
-            RateLawKind::Bell => "Bell exponent γ σ (y_cr − λ)/(k_B T)",
-        };
-        check_derived(
-            "adhesion.phys_kbt",
-            a.phys_kbt,
-            law,
-            exponent,
-            0.0,
-            200.0,
-            "rates k_0·exp(exponent) at the cut-off must stay finite; from adhesion.sigma_tilde, phys_y_cr, \
-             phys_rest_length, phys_gamma and channel.*",
-        )?;
+        // Bell's off-rate k_r0·exp(γ|F|/k_BT) at the bond force of the formation cut-off must stay finite
+        // (exp overflows above 709.78); Dembo's rates only tend to 0 or ∞ as probabilities 0 and 1
+        if a.rate_law == RateLawKind::Bell {
+            let stretch = a.phys_y_cr - a.phys_rest_length;
+            check_derived(
+                "adhesion.phys_gamma",
+                a.phys_gamma,
+                "Bell exponent γ σ (y_cr − λ)/(k_B T)",
+                a.phys_gamma * sigma_si * stretch / a.phys_kbt,
+                0.0,
+                700.0,
+                "k_off = k_r0·exp(exponent) must stay finite; from adhesion.phys_kbt, sigma_tilde, phys_y_cr, \
+                 phys_rest_length and channel.*",
+            )?;
+        }
         let kf_dt = conv.rate_to_lattice(a.phys_k_r0 * a.kf_over_kr0);
         if !(kf_dt.is_finite() && kf_dt <= KINETIC_STEP_LIMIT) {
             return Err(CasesError::range(

@@ -380,8 +380,12 @@ fn plan_start(
             ));
         };
         if *ck_hash != hash {
-            let diff = config_diff(ck_cfg, &canonical, "checkpoint")
-                .map_err(|e| refused(&ckpt_path, format!("checkpoint configuration unreadable: {e}")))?;
+            let diff = config_diff(ck_cfg, &canonical, "checkpoint").map_err(|e| {
+                refused(
+                    &ckpt_path,
+                    format!("checkpoint configuration unreadable: {e}"),
+                )
+            })?;
             let others: Vec<String> = diff
                 .iter()
                 .filter(|d| !d.starts_with("`run.t_end`"))
@@ -836,7 +840,13 @@ pub fn run_sweep_with_stop(
                     |d| format!("configuration changed: {}", diff_list(&d)),
                 )
         });
-        let outcome = if same && out.is_finished() {
+        let outcome = if stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed)) {
+            // interrupted before this case started: leave its directory untouched
+            CaseOutcome::Failed(CasesError::Interrupted {
+                step: 0,
+                t_star: 0.0,
+            })
+        } else if same && out.is_finished() {
             match out.read_summary() {
                 Ok(s) => CaseOutcome::Skipped(s),
                 Err(e) => CaseOutcome::Failed(e),

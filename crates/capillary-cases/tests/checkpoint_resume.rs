@@ -211,7 +211,11 @@ fn resume_without_checkpoint_says_so_and_a_finished_run_is_left_alone() {
         msgs.iter().any(|m| m.contains("nothing to resume")),
         "{msgs:?}"
     );
-    assert_eq!(std::fs::read(d.join("summary.json")).unwrap(), summary, "not rerun");
+    assert_eq!(
+        std::fs::read(d.join("summary.json")).unwrap(),
+        summary,
+        "not rerun"
+    );
     assert_eq!(std::fs::read(d.join("timeseries.csv")).unwrap(), series);
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -240,7 +244,10 @@ fn out_dir_of_another_configuration_is_refused_and_force_leaves_nothing_stale() 
         e.contains("another configuration") && e.contains("`cell.ca`") && e.contains("--force"),
         "{e}"
     );
-    assert_eq!(std::fs::read_to_string(d.join("config.hash")).unwrap(), hash);
+    assert_eq!(
+        std::fs::read_to_string(d.join("config.hash")).unwrap(),
+        hash
+    );
     // forced, and stopped before the end: the first run's summary must not mark the directory finished
     let mut forced = opts_in(&d);
     forced.force = true;

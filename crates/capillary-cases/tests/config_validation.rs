@@ -262,11 +262,18 @@ fn derived_numbers_are_reported_as_derived_under_the_users_field() {
         "{e}"
     );
     assert_short_numbers(&e);
-    // k_BT = 1e-23 J is in range, but the Dembo exponent σ(y_cr − λ)²/(2k_BT) at the cut-off is
-    // 1.92e-4 · (12.5e-9)² / 2e-23 ≈ 1.5e3 > 200
-    let e = err_of(|c| c.adhesion.as_mut().unwrap().phys_kbt = 1e-23);
+    // Bell with γ = 1e-7 m and k_BT = 1e-23 J, both in range: γσ(y_cr − λ)/k_BT = 1e-7 · 1.92e-4 · 12.5e-9 / 1e-23
+    // = 2.4e4 > 700, k_off would overflow
+    let e = err_of(|c| {
+        let a = c.adhesion.as_mut().unwrap();
+        a.rate_law = capillary_cases::config::RateLawKind::Bell;
+        a.phys_gamma = 1e-7;
+        a.phys_kbt = 1e-23;
+    });
     assert!(
-        e.contains("`adhesion.phys_kbt` = 1e-23") && e.contains("Dembo exponent") && e.contains("(derived)"),
+        e.contains("`adhesion.phys_gamma` = 1e-7")
+            && e.contains("Bell exponent")
+            && e.contains("(derived)"),
         "{e}"
     );
     // a stiff membrane: the explicit K_s limit, reported under cell.ca with its value
@@ -295,10 +302,7 @@ fn memory_estimate_refuses_a_grid_above_the_limit() {
         "estimate {need} B below the fluid's {} B",
         nodes * FLUID_BYTES_PER_NODE
     );
-    let e = c
-        .validate_memory(&conv, 2 << 30)
-        .unwrap_err()
-        .to_string();
+    let e = c.validate_memory(&conv, 2 << 30).unwrap_err().to_string();
     assert!(
         e.contains("`lattice.n_h` = 1000") && e.contains("GB") && e.contains("memory limit"),
         "{e}"
@@ -325,13 +329,34 @@ fn lattice_of(lattice: &str) -> Result<SceneConfig, String> {
 fn every_documented_lattice_combination_is_writable_and_means_what_the_docs_say() {
     use lbm_core::units::LatticeChoice as L;
     let cases = [
-        ("n_h = 30", L::TauAndReynolds { tau: 1.0, reynolds: 0.1 }),
+        (
+            "n_h = 30",
+            L::TauAndReynolds {
+                tau: 1.0,
+                reynolds: 0.1,
+            },
+        ),
         ("tau = 0.8", L::Tau { tau: 0.8 }),
-        ("simulated_re = 0.05", L::TauAndReynolds { tau: 1.0, reynolds: 0.05 }),
-        ("tau = 0.9\nsimulated_re = 0.2", L::TauAndReynolds { tau: 0.9, reynolds: 0.2 }),
+        (
+            "simulated_re = 0.05",
+            L::TauAndReynolds {
+                tau: 1.0,
+                reynolds: 0.05,
+            },
+        ),
+        (
+            "tau = 0.9\nsimulated_re = 0.2",
+            L::TauAndReynolds {
+                tau: 0.9,
+                reynolds: 0.2,
+            },
+        ),
         (
             "u_max_lattice = 0.01\nsimulated_re = 0.1",
-            L::VelocityAndReynolds { u_max: 0.01, reynolds: 0.1 },
+            L::VelocityAndReynolds {
+                u_max: 0.01,
+                reynolds: 0.1,
+            },
         ),
     ];
     for (text, want) in cases {
@@ -344,24 +369,39 @@ fn every_documented_lattice_combination_is_writable_and_means_what_the_docs_say(
     let c = lattice_of("tau = 1.0").unwrap();
     let conv = c.converter().unwrap();
     let re_sim = conv.u_max() * conv.n_h() as f64 / conv.nu();
-    assert!((re_sim - 1e-2).abs() < 1e-12, "simulated Re {re_sim} ≠ physical 1e-2");
-    for bad in ["u_max_lattice = 0.01", "tau = 1.0\nu_max_lattice = 0.01\nsimulated_re = 0.1"] {
+    assert!(
+        (re_sim - 1e-2).abs() < 1e-12,
+        "simulated Re {re_sim} ≠ physical 1e-2"
+    );
+    for bad in [
+        "u_max_lattice = 0.01",
+        "tau = 1.0\nu_max_lattice = 0.01\nsimulated_re = 0.1",
+    ] {
         let e = lattice_of(bad).unwrap().validate().unwrap_err().to_string();
-        assert!(e.contains("u_max_lattice") && e.contains("[lattice]"), "{bad}: {e}");
+        assert!(
+            e.contains("u_max_lattice") && e.contains("[lattice]"),
+            "{bad}: {e}"
+        );
     }
 }
 
 /// issue 21 item 9: fixed-length arrays refuse extra (or missing) elements.
 #[test]
 fn fixed_length_arrays_refuse_extra_elements() {
-    for center in ["[5e-6, 3.75e-6, \"junk\", true]", "[5e-6, 3.75e-6, 1e-6]", "[5e-6]"] {
+    for center in [
+        "[5e-6, 3.75e-6, \"junk\", true]",
+        "[5e-6, 3.75e-6, 1e-6]",
+        "[5e-6]",
+    ] {
         let text = DEFAULT_SCENE_TOML.replacen(
             "phys_center = [5.0e-6, 3.75e-6]",
             &format!("phys_center = {center}"),
             1,
         );
         assert_ne!(text, DEFAULT_SCENE_TOML, "the edit must apply");
-        let e = SceneConfig::from_toml_str(&text, "x.toml").unwrap_err().to_string();
+        let e = SceneConfig::from_toml_str(&text, "x.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("phys_center"), "{center}: {e}");
     }
 }
@@ -371,7 +411,10 @@ fn fixed_length_arrays_refuse_extra_elements() {
 fn scene_names_that_escape_the_output_root_are_refused() {
     for name in ["..", "../x", ".", "/tmp/x", "", "a/b", ".cache", "a\\b"] {
         let e = err_of(|c| c.name = name.to_string());
-        assert!(e.contains("`name`") && e.contains("not starting with"), "{name:?}: {e}");
+        assert!(
+            e.contains("`name`") && e.contains("not starting with"),
+            "{name:?}: {e}"
+        );
     }
     for ok in ["case_1", "h-b.0.25"] {
         let mut c = default_cfg();

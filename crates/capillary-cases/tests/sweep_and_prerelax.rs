@@ -148,7 +148,9 @@ fn the_overview_lists_when_a_failed_case_stopped() {
 fn sweep_recomputes_a_finished_case_whose_configuration_changed() {
     let root = tmp("changed");
     std::fs::create_dir_all(&root).unwrap();
-    let base = capillary_cases::scenes::find("channel_poiseuille").unwrap().toml;
+    let base = capillary_cases::scenes::find("channel_poiseuille")
+        .unwrap()
+        .toml;
     std::fs::write(root.join("base.toml"), base).unwrap();
     let sweep = SweepConfig::from_toml_str(
         r#"

@@ -4,15 +4,18 @@
 //!
 //! | file | content |
 //! | --- | --- |
+//! | `config.hash` | the [`crate::provenance::config_hash`] of the configuration the directory belongs to ([`crate::run::OWNER_FILE`]) |
 //! | `config.toml` | the validated configuration, as run |
 //! | `parameters.md`, `parameters.csv` | the Table-1-form parameter table ([`crate::table::ParameterTable`]) |
 //! | `timeseries.csv` | `δp`, `r/H`, `N_L/N_L,0` against `t u_max/H` ([`crate::observables::TimeSeries::to_csv`]) |
-//! | `summary.json` | [`crate::observables::Summary`]; its presence marks a finished case (sweeps skip it) |
+//! | `summary.json` | [`crate::observables::Summary`]; its presence marks a finished case (sweeps skip it when `config.hash` matches) |
 //! | `timeseries.png`, `shapes.png` | figures ([`plot`]) |
 //! | `vtk/fluid_<n>.vti`, `vtk/bodies_<n>.vtp`, `run.pvd` | VTK snapshots and their collection ([`vtk`]) |
-//! | `checkpoint.json` | last checkpoint |
+//! | `checkpoint.json` | last checkpoint, with the configuration hash and canonical configuration that wrote it |
 //!
-//! Every file is written atomically ([`atomic::write_atomic`]).
+//! Every file is written atomically ([`atomic::write_atomic`]). A directory belongs to one configuration: a run of
+//! another configuration is refused, and a new run first removes the old run outputs
+//! ([`crate::run::clear_run_outputs`]), so no stale figure, frame or summary is left (see [`crate::run`]).
 
 pub mod atomic;
 pub mod plot;
