@@ -123,22 +123,6 @@ pub fn sci(x: f64) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::sci;
-
-    #[test]
-    fn sci_prints_at_most_six_significant_digits() {
-        assert_eq!(sci(1e300), "1e300");
-        assert_eq!(sci(1e-300), "1e-300");
-        assert_eq!(sci(2.5e-6), "2.5e-6");
-        assert_eq!(sci(0.1 + 0.2), "3e-1");
-        assert_eq!(sci(1.0 / 3.0), "3.33333e-1");
-        assert_eq!(sci(f64::NAN), "NaN");
-        assert_eq!(sci(-f64::INFINITY), "-inf");
-    }
-}
-
 impl CasesError {
     /// Shorthand for [`CasesError::OutOfRange`].
     pub fn range(
@@ -159,5 +143,21 @@ impl CasesError {
             path: path.into(),
             source,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sci;
+
+    #[test]
+    fn sci_prints_at_most_six_significant_digits() {
+        assert_eq!(sci(1e300), "1e300");
+        assert_eq!(sci(1e-300), "1e-300");
+        assert_eq!(sci(2.5e-6), "2.5e-6");
+        assert_eq!(sci(0.1 + 0.2), "3e-1");
+        assert_eq!(sci(1.0 / 3.0), "3.33333e-1");
+        assert_eq!(sci(f64::NAN), "NaN");
+        assert_eq!(sci(-f64::INFINITY), "-inf");
     }
 }

@@ -181,7 +181,8 @@ fn assert_short_numbers(e: &str) {
 #[test]
 fn validation_gaps_name_the_users_field_in_scientific_notation() {
     use capillary_cases::config::RateLawKind;
-    let cases: Vec<(&str, &str, Box<dyn Fn(&mut SceneConfig)>)> = vec![
+    type Edit = Box<dyn Fn(&mut SceneConfig)>;
+    let cases: Vec<(&str, &str, Edit)> = vec![
         (
             "`contact.phys_particle_wall_range` = NaN",
             "in [0,",
