@@ -126,7 +126,7 @@ pub struct LatticeConfig {
     pub simulated_re: Option<f64>,
     /// Lattice centre-line velocity `u_max,lu` \[Δx/Δt\] (alternative to `tau` when `simulated_re` is given).
     pub u_max_lattice: Option<f64>,
-    /// Upper bound on the lattice Mach number `√3 u_max,lu` \[–\]; default 0.1, accepted (0, 0.3].
+    /// Upper bound on the lattice Mach number `√3 u_max,lu` \[–\]; default 0.1, accepted [10⁻³, 0.3].
     pub mach_limit: f64,
     /// Collision operator: `bgk` (the study's, default) or `trt` (Λ = 3/16: wall position independent of τ).
     pub collision: crate::coupling::fluid::CollisionKind,
@@ -1162,8 +1162,8 @@ impl SceneConfig {
         check(
             "lattice.mach_limit",
             lat.mach_limit,
-            lat.mach_limit > 0.0 && lat.mach_limit <= 0.3,
-            "in (0, 0.3]",
+            (1e-3..=0.3).contains(&lat.mach_limit),
+            "in [1e-3, 0.3]",
         )?;
         if let Some(tau) = lat.tau {
             check("lattice.tau", tau, tau > 0.5 && tau <= 20.0, "in (0.5, 20]")?;
