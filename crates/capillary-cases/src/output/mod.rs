@@ -4,16 +4,20 @@
 //!
 //! | file | content |
 //! | --- | --- |
+//! | `config.hash` | the [`crate::provenance::config_hash`] of the configuration the directory belongs to ([`crate::run::OWNER_FILE`]) |
 //! | `config.toml` | the validated configuration, as run |
 //! | `parameters.md`, `parameters.csv` | the Table-1-form parameter table ([`crate::table::ParameterTable`]) |
 //! | `timeseries.csv` | `δp`, `r/H`, `N_L/N_L,0` against `t u_max/H` ([`crate::observables::TimeSeries::to_csv`]) |
-//! | `summary.json` | [`crate::observables::Summary`]; its presence marks a finished case (sweeps skip it) |
+//! | `summary.json` | [`crate::observables::Summary`]; its presence marks a finished case (sweeps skip it when `config.hash` matches) |
 //! | `timeseries.png`, `shapes.png` | figures ([`plot`]) |
 //! | `vtk/fluid_<n>.vti`, `vtk/bodies_<n>.vtp`, `vtk/bonds_<n>.vtp`, `run.pvd` | VTK snapshots and their collection ([`vtk`], [`snapshot`]) |
 //! | `provenance.json` | [`crate::provenance::Provenance`] of the run (covers `config.toml` and `timeseries.csv`) |
-//! | `checkpoint.json` | last checkpoint |
+//! | `checkpoint.json` | last checkpoint, with the configuration hash and canonical configuration that wrote it |
+//! | `config.hash` | the configuration hash this directory belongs to |
 //!
-//! Every file is written atomically ([`atomic::write_atomic`]).
+//! Every file is written atomically ([`atomic::write_atomic`]). A directory belongs to one configuration: a run of
+//! another configuration is refused, and a new run first removes the old run outputs
+//! ([`crate::run::clear_run_outputs`]), so no stale figure, frame or summary is left (see [`crate::run`]).
 //!
 //! # Provenance
 //! With [`RunOutput::with_provenance`], every output names the code version, git commit (and dirty flag) and
