@@ -95,6 +95,13 @@ enum Command {
         #[arg(long)]
         jobs: Option<usize>,
     },
+    /// Redraw the figures of a run or sweep directory from its files (timeseries.csv, config.toml, shapes.json):
+    /// a run's timeseries.{png,svg} and shapes.{png,svg}; a sweep's case figures (Cell Alone baseline),
+    /// overview_*.{png,svg} and the multi-case panels panels_*.{png,svg}. Exit status 2 if DIR is neither.
+    Plot {
+        /// Run directory (out/<scene>/) or sweep directory (out/<sweep>/).
+        dir: PathBuf,
+    },
     /// List the registered scenes.
     Scenes,
     /// Validate a scene and print its parameter table (writes nothing).
@@ -403,6 +410,9 @@ fn main() {
             preset,
         } => cmd_run(scene, out, resume, profile, threads, preset),
         Command::Sweep { sweep, out, jobs } => cmd_sweep(sweep, out, jobs),
+        Command::Plot { dir } => capillary_cases::output::plot::redraw(&dir)
+            .map(|files| files.iter().for_each(|f| println!("wrote {}", f.display())))
+            .map_err(Into::into),
         Command::Scenes => {
             for e in SCENES {
                 println!("{:<26} {}", e.name, e.summary);

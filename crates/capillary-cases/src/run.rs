@@ -9,7 +9,7 @@ use crate::config::{CellShape, SceneConfig, SceneKind};
 use crate::error::CasesError;
 use crate::observables::{Summary, TimeSeries};
 use crate::output::atomic::write_atomic;
-use crate::output::plot::ShapeSnapshot;
+use crate::output::figdata::{OutlineSnapshot, ShapeRecord};
 use crate::output::vtk::{GridField, ImageGeometry, PvdCollection, write_vti, write_vtp};
 use crate::output::{RunOutput, SUMMARY_FILE};
 use crate::scene::{BuildOptions, Scene, SceneState};
@@ -301,9 +301,8 @@ pub fn run_case(
             let (step, t_star) = (scene.steps(), scene.t_star());
             snapshots.push((t_star, to_pairs(&scene.outlines())));
             let _ = out.write_time_series(&series);
-            if cfg.output.png {
-                let _ = write_shapes(&out, cfg, &snapshots, "shapes up to the failure");
-            }
+            let note = format!("up to the failure at t·u_max/H = {t_star:.2}");
+            let _ = write_figures(&out, cfg, &series, &snapshots, Some(&note));
             let hint = crate::table::failure_hint(cfg, &conv, &e);
             return Err(CasesError::Stopped {
                 step,
@@ -370,37 +369,55 @@ pub fn run_case(
         write_checkpoint(&out, &scene, &series, &pvd, &snapshots)?;
         return Ok(summary);
     }
-    if cfg.output.png {
-        out.write_time_series_png(&series, &format!("{} — time series", cfg.name))?;
-        write_shapes(&out, cfg, &snapshots, "shapes")?;
-    }
+    write_figures(&out, cfg, &series, &snapshots, None)?;
     out.write_summary(&summary)?;
     let _ = std::fs::remove_file(&ckpt_path);
     Ok(summary)
 }
 
-/// Draws `shapes.png` from the outline snapshots (nothing for a scene without bodies).
-fn write_shapes(
+/// Writes `shapes.json` (the outline snapshots, for a scene with bodies) and, with `output.png`, the run's
+/// figures (`timeseries.{png,svg}`, `shapes.{png,svg}`; `note` is appended to their titles).
+fn write_figures(
     out: &RunOutput,
     cfg: &SceneConfig,
+    series: &TimeSeries,
     snapshots: &[(f64, Vec<Vec<[f64; 2]>>)],
-    title: &str,
+    note: Option<&str>,
 ) -> Result<(), CasesError> {
-    let snaps: Vec<ShapeSnapshot> = snapshots
-        .iter()
-        .map(|(t, o)| ShapeSnapshot {
-            t_star: *t,
-            outlines: o
-                .iter()
-                .map(|v| v.iter().map(|p| Pt2::new(p[0], p[1])).collect())
-                .collect(),
-        })
-        .collect();
-    if snaps.iter().any(|s| !s.outlines.is_empty()) {
-        out.write_shapes_png(
-            &snaps,
-            cfg.channel.length_ratio,
-            &format!("{} — {title}", cfg.name),
+    let n = snapshots.iter().map(|s| s.1.len()).max().unwrap_or(0);
+    let names: &[&str] = match cfg.scene {
+        SceneKind::CellOverParticle => &["cell", "particle"],
+        SceneKind::CellAlone => &["cell"],
+        SceneKind::ParticleAlone => &["particle"],
+        SceneKind::ChannelPoiseuille => &[],
+    };
+    let record = (n > 0).then(|| ShapeRecord {
+        bodies: (0..n)
+            .map(|k| names.get(k).map_or_else(|| format!("body {}", k + 1), |s| s.to_string()))
+            .collect(),
+        length_ratio: cfg.channel.length_ratio,
+        t_end: cfg.run.t_end,
+        snapshots: snapshots
+            .iter()
+            .map(|(t, o)| OutlineSnapshot {
+                t_star: *t,
+                outlines: o.clone(),
+            })
+            .collect(),
+    });
+    if let Some(r) = &record {
+        r.write(out.root())?;
+    }
+    if cfg.output.png {
+        // drawn from the text of timeseries.csv, so that `capillary plot` redraws the same figures
+        let drawn = crate::output::figdata::parse_time_series(&series.to_csv(), "timeseries.csv")?;
+        crate::output::plot::redraw::write_run_figures(
+            out.root(),
+            cfg,
+            &drawn,
+            record.as_ref(),
+            None,
+            note,
         )?;
     }
     Ok(())
@@ -481,45 +498,11 @@ pub fn run_sweep(
     }
 }
 
-/// Observables drawn across a sweep by [`write_sweep_overview`]: file stem, axis label, summary getter, and what a
-/// missing value means.
-type OverviewSpec = (
-    &'static str,
-    &'static str,
-    fn(&Summary) -> Option<f64>,
-    &'static str,
-);
-
-const OVERVIEWS: [OverviewSpec; 4] = [
-    (
-        "delta_p_max",
-        "δp max (cell stretching)",
-        |s| s.delta_p_max,
-        "no cell",
-    ),
-    (
-        "r_min_over_h",
-        "r_min / H (closest cell–particle approach)",
-        |s| s.r_min_over_h,
-        "no cell or particle",
-    ),
-    (
-        "n_l_final",
-        "N_L / N_L,0 at t_end",
-        |s| s.n_l_final,
-        "no particle",
-    ),
-    (
-        "t_detach",
-        "detachment time t·u_max/H (N_L = 0)",
-        |s| s.t_detach,
-        "never detached",
-    ),
-];
-
 /// Writes the overview of a sweep under `root`: `overview.csv` (one row per case: status, every summary number, and
 /// for a failed case the simulated time `t_stopped` it stopped at and the error)
-/// and one bar chart per observable (`overview_<observable>.png`: δp max, r_min/H, final N_L, detachment time).
+/// and one bar chart per observable (`overview_<observable>.{png,svg}`: δp max, r_min/H, final N_L, detachment
+/// time); then redraws each case's figures with the Cell Alone case of its cell shape as baseline and the
+/// multi-case panels (`panels_*.{png,svg}`, [`crate::output::plot::PanelsFigure`]).
 /// Failed cases are listed with their error in the CSV and without a bar in the figures.
 ///
 /// # Errors
@@ -566,22 +549,15 @@ pub fn write_sweep_overview(
         }
     }
     write_atomic(&root.join("overview.csv"), csv.as_bytes())?;
-    for (stem, label, get, missing) in OVERVIEWS {
-        let bars: Vec<crate::output::plot::OverviewBar> = results
-            .iter()
-            .map(|(name, o)| match o {
-                CaseOutcome::Done(s) | CaseOutcome::Skipped(s) => (name.clone(), get(s)),
-                CaseOutcome::Failed(_) => (format!("{name} [failed]"), None),
-            })
-            .collect();
-        let png = crate::output::plot::overview_png(
-            &bars,
-            &format!("sweep overview: {label}"),
-            label,
-            missing,
-        )?;
-        crate::output::plot::write_png(&root.join(format!("overview_{stem}.png")), &png)?;
-    }
+    let listed: Vec<(String, Option<&Summary>, bool)> = results
+        .iter()
+        .map(|(name, o)| match o {
+            CaseOutcome::Done(s) | CaseOutcome::Skipped(s) => (name.clone(), Some(s), false),
+            CaseOutcome::Failed(_) => (name.clone(), None, true),
+        })
+        .collect();
+    crate::output::plot::redraw::write_overview_figures(root, &listed)?;
+    crate::output::plot::redraw::redraw_sweep_cases(root, true)?;
     Ok(())
 }
 

@@ -8,13 +8,15 @@
 //! | `parameters.md`, `parameters.csv` | the Table-1-form parameter table ([`crate::table::ParameterTable`]) |
 //! | `timeseries.csv` | `δp`, `r/H`, `N_L/N_L,0` against `t u_max/H` ([`crate::observables::TimeSeries::to_csv`]) |
 //! | `summary.json` | [`crate::observables::Summary`]; its presence marks a finished case (sweeps skip it) |
-//! | `timeseries.png`, `shapes.png` | figures ([`plot`]) |
+//! | `timeseries.{png,svg}`, `shapes.{png,svg}` | figures ([`plot`]), redrawn by `capillary plot DIR` |
+//! | `shapes.json` | the outline snapshots of the shape figure ([`figdata::ShapeRecord`]) |
 //! | `vtk/fluid_<n>.vti`, `vtk/bodies_<n>.vtp`, `run.pvd` | VTK snapshots and their collection ([`vtk`]) |
 //! | `checkpoint.json` | last checkpoint |
 //!
 //! Every file is written atomically ([`atomic::write_atomic`]).
 
 pub mod atomic;
+pub mod figdata;
 pub mod plot;
 pub mod vtk;
 
