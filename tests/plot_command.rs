@@ -66,23 +66,44 @@ fn plot_redraws_the_figures_of_a_run_and_of_a_sweep_directory() {
     let written = figures(&dir);
     assert_eq!(
         written,
-        ["shapes.png", "shapes.svg", "timeseries.png", "timeseries.svg"],
+        [
+            "shapes.png",
+            "shapes.svg",
+            "timeseries.png",
+            "timeseries.svg"
+        ],
         "the run writes every figure as PNG and SVG"
     );
-    assert!(dir.join("shapes.json").is_file(), "outline snapshots kept for redrawing");
-    let before: Vec<Vec<u8>> = written.iter().map(|f| std::fs::read(dir.join(f)).unwrap()).collect();
+    assert!(
+        dir.join("shapes.json").is_file(),
+        "outline snapshots kept for redrawing"
+    );
+    let before: Vec<Vec<u8>> = written
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap())
+        .collect();
     for f in &written {
         std::fs::remove_file(dir.join(f)).unwrap();
     }
     let out = capillary(&["plot", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert_eq!(figures(&dir), written, "plot redraws the same file set");
     // the same drawing code and data: byte-identical files
     for (f, b) in written.iter().zip(&before) {
-        assert!(std::fs::read(dir.join(f)).unwrap() == *b, "{f} redrawn identically");
+        assert!(
+            std::fs::read(dir.join(f)).unwrap() == *b,
+            "{f} redrawn identically"
+        );
     }
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("timeseries.svg"), "lists what it wrote: {stdout}");
+    assert!(
+        stdout.contains("timeseries.svg"),
+        "lists what it wrote: {stdout}"
+    );
     let svg = std::fs::read_to_string(dir.join("timeseries.svg")).unwrap();
     assert!(svg.contains("Circular cell over a rigid rectangular particle, h/b = 0.25"));
 
@@ -90,11 +111,20 @@ fn plot_redraws_the_figures_of_a_run_and_of_a_sweep_directory() {
     let sweep = root.join("sweep");
     let case = sweep.join("case_a");
     std::fs::create_dir_all(&case).unwrap();
-    for f in ["config.toml", "timeseries.csv", "shapes.json", "summary.json"] {
+    for f in [
+        "config.toml",
+        "timeseries.csv",
+        "shapes.json",
+        "summary.json",
+    ] {
         std::fs::copy(dir.join(f), case.join(f)).unwrap();
     }
     let out = capillary(&["plot", sweep.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let sf = figures(&sweep);
     for stem in [
         "overview_delta_p_max",
@@ -104,7 +134,10 @@ fn plot_redraws_the_figures_of_a_run_and_of_a_sweep_directory() {
         "panels_circular_cell_rectangle_particles",
     ] {
         for ext in ["png", "svg"] {
-            assert!(sf.contains(&format!("{stem}.{ext}")), "{stem}.{ext} in {sf:?}");
+            assert!(
+                sf.contains(&format!("{stem}.{ext}")),
+                "{stem}.{ext} in {sf:?}"
+            );
         }
     }
     assert_eq!(figures(&case), written);
@@ -116,13 +149,22 @@ fn plot_refuses_a_directory_that_is_neither_with_exit_status_2() {
     let root = tmp("bad");
     for d in [root.clone(), root.join("missing")] {
         let out = capillary(&["plot", d.to_str().unwrap()]);
-        assert_eq!(out.status.code(), Some(2), "exit status 2 for {}", d.display());
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "exit status 2 for {}",
+            d.display()
+        );
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(
             err.contains("DIR") && err.contains("run directory") && err.contains("sweep directory"),
             "{err}"
         );
     }
-    assert_eq!(std::fs::read_dir(&root).unwrap().count(), 0, "nothing written");
+    assert_eq!(
+        std::fs::read_dir(&root).unwrap().count(),
+        0,
+        "nothing written"
+    );
     std::fs::remove_dir_all(&root).unwrap();
 }

@@ -393,7 +393,11 @@ fn write_figures(
     };
     let record = (n > 0).then(|| ShapeRecord {
         bodies: (0..n)
-            .map(|k| names.get(k).map_or_else(|| format!("body {}", k + 1), |s| s.to_string()))
+            .map(|k| {
+                names
+                    .get(k)
+                    .map_or_else(|| format!("body {}", k + 1), |s| s.to_string())
+            })
             .collect(),
         length_ratio: cfg.channel.length_ratio,
         t_end: cfg.run.t_end,

@@ -120,7 +120,9 @@ pub fn parse_time_series(text: &str, origin: &str) -> Result<TimeSeries, CasesEr
             match i.and_then(|i| f.get(i)).copied() {
                 None | Some("") => Ok(None),
                 Some(s) => s.parse::<f64>().map(Some).map_err(|_| {
-                    perr(format!("line {lineno}, column `{name}`: `{s}` is not a number"))
+                    perr(format!(
+                        "line {lineno}, column `{name}`: `{s}` is not a number"
+                    ))
                 }),
             }
         };
@@ -177,7 +179,10 @@ mod tests {
         let e = parse_time_series("step,t_star,delta_p\n1,0.1,abc\n", "ts.csv")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("ts.csv") && e.contains("line 2") && e.contains("delta_p"), "{e}");
+        assert!(
+            e.contains("ts.csv") && e.contains("line 2") && e.contains("delta_p"),
+            "{e}"
+        );
         assert!(parse_time_series("a,b\n", "x").is_err());
     }
 }

@@ -132,7 +132,11 @@ pub fn render_svg<F: Figure>(fig: &F) -> Result<String, CasesError> {
 ///
 /// # Errors
 /// [`CasesError::Output`] or [`CasesError::Io`].
-pub fn write_figure<F: Figure>(dir: &Path, stem: &str, fig: &F) -> Result<Vec<PathBuf>, CasesError> {
+pub fn write_figure<F: Figure>(
+    dir: &Path,
+    stem: &str,
+    fig: &F,
+) -> Result<Vec<PathBuf>, CasesError> {
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
     write_png(&png, &render_png(fig)?)?;
@@ -190,7 +194,11 @@ pub fn ramp(s: f64) -> RGBColor {
         (170, 220, 50),
         (253, 231, 37),
     ];
-    let s = if s.is_finite() { s.clamp(0.0, 1.0) } else { 0.0 };
+    let s = if s.is_finite() {
+        s.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = s * (V.len() - 1) as f64;
     let k = (x.floor() as usize).min(V.len() - 2);
     let f = x - k as f64;
@@ -289,38 +297,48 @@ fn legend<DB: DrawingBackend>(
         let yc = y + 8;
         match *key {
             Key::Line(c) => area
-                .draw(&PathElement::new(vec![(6, yc), (40, yc)], c.stroke_width(3)))
+                .draw(&PathElement::new(
+                    vec![(6, yc), (40, yc)],
+                    c.stroke_width(3),
+                ))
                 .map_err(draw_err)?,
             Key::LineW(c, w) => area
-                .draw(&PathElement::new(vec![(6, yc), (40, yc)], c.stroke_width(w)))
+                .draw(&PathElement::new(
+                    vec![(6, yc), (40, yc)],
+                    c.stroke_width(w),
+                ))
                 .map_err(draw_err)?,
             Key::Note => {}
             Key::Dashed(c) => {
                 for x in [6, 20, 34] {
-                    area.draw(&PathElement::new(vec![(x, yc), (x + 8, yc)], c.stroke_width(2)))
-                        .map_err(draw_err)?;
+                    area.draw(&PathElement::new(
+                        vec![(x, yc), (x + 8, yc)],
+                        c.stroke_width(2),
+                    ))
+                    .map_err(draw_err)?;
                 }
             }
             Key::Dotted(c) => {
                 for x in (6..40).step_by(6) {
-                    area.draw(&PathElement::new(vec![(x, yc), (x + 2, yc)], c.stroke_width(2)))
-                        .map_err(draw_err)?;
+                    area.draw(&PathElement::new(
+                        vec![(x, yc), (x + 2, yc)],
+                        c.stroke_width(2),
+                    ))
+                    .map_err(draw_err)?;
                 }
             }
             Key::Diamond(c) => diamond(area, (23, yc), 6, c)?,
         }
-        for (k, line) in wrap(text, wrap_at).iter().enumerate() {
+        let lines = wrap(text, wrap_at);
+        for (k, line) in lines.iter().enumerate() {
             area.draw(&Text::new(
                 line.clone(),
                 (48, y + 17 * k as i32),
                 (FAMILY, 14).into_font(),
             ))
             .map_err(draw_err)?;
-            if k > 0 {
-                y += 17;
-            }
         }
-        y += 24;
+        y += 24 + 17 * lines.len().saturating_sub(1) as i32;
     }
     Ok(())
 }
@@ -330,7 +348,9 @@ fn padded(vals: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = vals
         .into_iter()
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
     if lo > hi {
         return None;
     }
@@ -353,12 +373,27 @@ fn points(ts: &TimeSeries, get: fn(&Sample) -> Option<f64>) -> Vec<(f64, f64)> {
 }
 
 /// One observable of the time series: getter, axis label, curve colour, the study's observable.
-type Panel = (fn(&Sample) -> Option<f64>, &'static str, RGBColor, Option<Observable>);
+type Panel = (
+    fn(&Sample) -> Option<f64>,
+    &'static str,
+    RGBColor,
+    Option<Observable>,
+);
 
 const PANELS: [Panel; 3] = [
-    (|s| s.delta_p, DELTA_P_LABEL, DELTA_P_COLOR, Some(Observable::DeltaP)),
+    (
+        |s| s.delta_p,
+        DELTA_P_LABEL,
+        DELTA_P_COLOR,
+        Some(Observable::DeltaP),
+    ),
     (|s| s.r_over_h, R_LABEL, R_COLOR, None),
-    (|s| s.n_l, N_L_LABEL, N_L_COLOR, Some(Observable::BondFraction)),
+    (
+        |s| s.n_l,
+        N_L_LABEL,
+        N_L_COLOR,
+        Some(Observable::BondFraction),
+    ),
 ];
 
 /// Whether a study mark lies inside the time axis `[0, t_max]`.
@@ -371,7 +406,11 @@ fn mark_in_view(v: &StudyValue, t_max: f64) -> bool {
 
 /// Draws the curves, the baseline and the study marks of one panel on a built chart.
 fn draw_marks<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
     marks: &[&StudyValue],
     t_max: f64,
 ) -> Result<(), CasesError> {
@@ -391,7 +430,10 @@ fn draw_marks<DB: DrawingBackend>(
                 chart
                     .draw_series(std::iter::once(
                         EmptyElement::at((t_star, v.value))
-                            + Polygon::new(vec![(0, -7), (7, 0), (0, 7), (-7, 0)], STUDY_COLOR.filled()),
+                            + Polygon::new(
+                                vec![(0, -7), (7, 0), (0, 7), (-7, 0)],
+                                STUDY_COLOR.filled(),
+                            ),
                     ))
                     .map_err(draw_err)?;
             }
@@ -404,10 +446,12 @@ fn draw_marks<DB: DrawingBackend>(
 fn mark_key(v: &StudyValue, t_max: f64) -> (Key, String) {
     match v.mark {
         Mark::Level => (Key::Dotted(STUDY_COLOR), v.label.to_string()),
-        Mark::At { .. } if mark_in_view(v, t_max) => (Key::Diamond(STUDY_COLOR), v.label.to_string()),
+        Mark::At { .. } if mark_in_view(v, t_max) => {
+            (Key::Diamond(STUDY_COLOR), v.label.to_string())
+        }
         Mark::At { .. } => (
             Key::Diamond(STUDY_COLOR),
-            format!("{} (beyond this run's time axis)", v.label),
+            format!("{} (beyond the time axis)", v.label),
         ),
     }
 }
@@ -473,15 +517,14 @@ impl Figure for TimeSeriesFigure<'_> {
         }
         let t_max = self.t_max();
         let n = panels.len();
-        let (_, ch) = charts.dim_in_pixel();
         let mut breaks = Vec::new();
         for k in 1..n {
             breaks.push((k as u32 * TS_PANEL_H) as i32);
         }
-        let _ = ch;
         let areas = charts.split_by_breakpoints::<i32, i32, _, _>([] as [i32; 0], breaks.clone());
         let key_areas = keys.split_by_breakpoints::<i32, i32, _, _>([] as [i32; 0], breaks);
-        for (k, ((area, key_area), panel)) in areas.iter().zip(&key_areas).zip(&panels).enumerate() {
+        for (k, ((area, key_area), panel)) in areas.iter().zip(&key_areas).zip(&panels).enumerate()
+        {
             let (get, label, color, obs) = **panel;
             let last = k + 1 == n;
             let pts = points(self.series, get);
@@ -499,7 +542,12 @@ impl Figure for TimeSeriesFigure<'_> {
             if let Some((b, _)) = &base {
                 ys.extend(b.iter().filter(|p| p.0 <= t_max).map(|p| p.1));
             }
-            ys.extend(marks.iter().filter(|v| mark_in_view(v, t_max)).map(|v| v.value));
+            ys.extend(
+                marks
+                    .iter()
+                    .filter(|v| mark_in_view(v, t_max))
+                    .map(|v| v.value),
+            );
             match obs {
                 Some(Observable::DeltaP) => ys.push(0.0),
                 Some(Observable::BondFraction) => ys.extend([0.0, 1.0]),
@@ -603,7 +651,12 @@ impl ShapesFigure<'_> {
 
     fn view(&self) -> ShapeView {
         let pts = self.snaps.iter().flat_map(|s| s.outlines.iter().flatten());
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
         for p in pts.filter(|p| p.x.is_finite() && p.y.is_finite()) {
             x0 = x0.min(p.x);
             x1 = x1.max(p.x);
@@ -614,7 +667,11 @@ impl ShapesFigure<'_> {
             (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
         }
         let m = Self::MARGIN;
-        let l = if self.length_ratio > 0.0 { self.length_ratio } else { x1 + m };
+        let l = if self.length_ratio > 0.0 {
+            self.length_ratio
+        } else {
+            x1 + m
+        };
         let (x0, x1) = ((x0 - m).max(0.0), (x1 + m).min(l));
         // the walls stay in view with a sliver of wall when the bodies come within the margin of them
         let (y0, y1) = ((y0 - m).max(-0.04), (y1 + m).min(1.04));
@@ -641,7 +698,10 @@ impl Figure for ShapesFigure<'_> {
     fn size(&self) -> (u32, u32) {
         let v = self.view();
         let w = self.chart_w().max(1000);
-        (w, 48 + 24 + v.px.1 + Self::X_AXIS + 2 * Self::PAD + Self::BAR_H)
+        (
+            w,
+            48 + 24 + v.px.1 + Self::X_AXIS + 2 * Self::PAD + Self::BAR_H,
+        )
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), CasesError> {
@@ -680,7 +740,10 @@ impl Figure for ShapesFigure<'_> {
                         .map_err(draw_err)?;
                 }
                 chart
-                    .draw_series(LineSeries::new([(v.x.0, wall), (v.x.1, wall)], WALL_LINE.stroke_width(3)))
+                    .draw_series(LineSeries::new(
+                        [(v.x.0, wall), (v.x.1, wall)],
+                        WALL_LINE.stroke_width(3),
+                    ))
                     .map_err(draw_err)?;
             }
         }
@@ -700,7 +763,9 @@ impl Figure for ShapesFigure<'_> {
         }
         // colour bar under the panel, aligned with its left edge
         let (bw, _) = bar_area.dim_in_pixel();
-        let bar_w = (v.px.0 + Self::Y_AXIS + 2 * Self::PAD).clamp(500, 700).min(bw);
+        let bar_w = (v.px.0 + Self::Y_AXIS + 2 * Self::PAD)
+            .clamp(500, 700)
+            .min(bw);
         let (bar, keys) = bar_area.split_horizontally(left as u32 + bar_w);
         let bar = bar.margin(0, 0, left, 0);
         let mut cb = ChartBuilder::on(&bar)
@@ -729,7 +794,10 @@ impl Figure for ShapesFigure<'_> {
         .map_err(draw_err)?;
         // ticks at the snapshot times
         cb.draw_series(self.snaps.iter().map(|s| {
-            PathElement::new(vec![(s.t_star, 0.0), (s.t_star, 0.35)], WHITE.stroke_width(2))
+            PathElement::new(
+                vec![(s.t_star, 0.0), (s.t_star, 0.35)],
+                WHITE.stroke_width(2),
+            )
         }))
         .map_err(draw_err)?;
         let mut entries: Vec<(Key, String)> = Vec::new();
@@ -744,10 +812,16 @@ impl Figure for ShapesFigure<'_> {
             };
             entries.push((Key::LineW(grey, if k == 0 { 3 } else { 1 }), what));
         }
-        entries.push((Key::LineW(WALL_LINE, 3), "channel wall, solid shaded".to_string()));
+        entries.push((
+            Key::LineW(WALL_LINE, 3),
+            "channel wall, solid shaded".to_string(),
+        ));
         entries.push((
             Key::Note,
-            format!("{} snapshots: white ticks on the colour bar", self.snaps.len()),
+            format!(
+                "{} snapshots: white ticks on the colour bar",
+                self.snaps.len()
+            ),
         ));
         legend(&keys.margin(0, 0, 20, 0), 12, &entries, 46)
     }
@@ -777,7 +851,10 @@ const ROW: u32 = 22;
 
 impl Figure for OverviewFigure<'_> {
     fn size(&self) -> (u32, u32) {
-        (1200, 48 + 24 + 20 + 70 + ROW * self.bars.len().max(1) as u32)
+        (
+            1200,
+            48 + 24 + 20 + 70 + ROW * self.bars.len().max(1) as u32,
+        )
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), CasesError> {
@@ -830,7 +907,8 @@ impl Figure for OverviewFigure<'_> {
                 .draw(&Text::new(
                     text,
                     (8, yc as i32),
-                    TextStyle::from((FAMILY, 12).into_font()).pos(Pos::new(HPos::Left, VPos::Center)),
+                    TextStyle::from((FAMILY, 12).into_font())
+                        .pos(Pos::new(HPos::Left, VPos::Center)),
                 ))
                 .map_err(draw_err)?;
         }
@@ -930,7 +1008,8 @@ impl Figure for PanelsFigure<'_> {
                 .draw(&Text::new(
                     col.heading.clone(),
                     ((c as u32 * COL_W + COL_W / 2 + 45) as i32, 17),
-                    TextStyle::from((FAMILY, 18).into_font()).pos(Pos::new(HPos::Center, VPos::Center)),
+                    TextStyle::from((FAMILY, 18).into_font())
+                        .pos(Pos::new(HPos::Center, VPos::Center)),
                 ))
                 .map_err(draw_err)?;
         }
@@ -1006,19 +1085,28 @@ impl Figure for PanelsFigure<'_> {
                 for cv in &col.curves {
                     let color = CASE_COLORS[cv.color % CASE_COLORS.len()];
                     chart
-                        .draw_series(LineSeries::new(points(cv.series, *get), color.stroke_width(2)))
+                        .draw_series(LineSeries::new(
+                            points(cv.series, *get),
+                            color.stroke_width(2),
+                        ))
                         .map_err(draw_err)?;
                 }
             }
         }
         // one legend: thicknesses (colours), baseline, the study's marks (each once)
         let mut entries: Vec<(Key, String)> = Vec::new();
-        let mut seen: Vec<usize> = Vec::new();
+        let mut seen: Vec<(usize, &str)> = Vec::new();
         for cv in self.columns.iter().flat_map(|c| &c.curves) {
-            if !seen.contains(&cv.color) {
-                seen.push(cv.color);
-                entries.push((Key::Line(CASE_COLORS[cv.color % CASE_COLORS.len()]), cv.label.clone()));
+            if !seen.iter().any(|s| s.0 == cv.color) {
+                seen.push((cv.color, &cv.label));
             }
+        }
+        seen.sort_by_key(|s| s.0);
+        for (color, label) in seen {
+            entries.push((
+                Key::Line(CASE_COLORS[color % CASE_COLORS.len()]),
+                label.to_string(),
+            ));
         }
         if let Some((_, l)) = &self.baseline {
             entries.push((Key::Dashed(BASELINE_COLOR), l.clone()));

@@ -281,7 +281,10 @@ fn particle_shape_words(s: ParticleShape) -> (&'static str, &'static str) {
 /// cases.
 fn write_panels(root: &Path, cases: &[Case]) -> Result<FigureFiles, CasesError> {
     let mut groups: Vec<(CellShape, ParticleShape)> = Vec::new();
-    for c in cases.iter().filter(|c| c.cfg.scene == SceneKind::CellOverParticle) {
+    for c in cases
+        .iter()
+        .filter(|c| c.cfg.scene == SceneKind::CellOverParticle)
+    {
         if let (Some(cell), Some(p)) = (&c.cfg.cell, &c.cfg.particle)
             && !groups.contains(&(cell.shape, p.shape))
         {
@@ -300,12 +303,20 @@ fn write_panels(root: &Path, cases: &[Case]) -> Result<FigureFiles, CasesError> 
             .collect();
         // curve labels: the thickness, with the case name where two cases share it in one column
         let label_of = |c: &Case| -> String {
-            let p = c.cfg.particle.as_ref().map_or((pshape, 0.0), |p| (p.shape, p.aspect_ratio));
+            let p = c
+                .cfg
+                .particle
+                .as_ref()
+                .map_or((pshape, 0.0), |p| (p.shape, p.aspect_ratio));
             let mech = c.cfg.particle.as_ref().map(|p| p.mechanics);
             let twins = members
                 .iter()
                 .filter(|o| {
-                    o.cfg.particle.as_ref().map(|q| (q.aspect_ratio, q.mechanics)) == Some((p.1, mech.unwrap_or(ParticleMechanics::Fixed)))
+                    o.cfg
+                        .particle
+                        .as_ref()
+                        .map(|q| (q.aspect_ratio, q.mechanics))
+                        == Some((p.1, mech.unwrap_or(ParticleMechanics::Fixed)))
                 })
                 .count();
             let mut l = thickness_words(p.0, p.1);
@@ -316,12 +327,21 @@ fn write_panels(root: &Path, cases: &[Case]) -> Result<FigureFiles, CasesError> 
         };
         let mut keyed: Vec<(f64, String)> = members
             .iter()
-            .map(|c| (c.cfg.particle.as_ref().map_or(0.0, |p| p.aspect_ratio), label_of(c)))
+            .map(|c| {
+                (
+                    c.cfg.particle.as_ref().map_or(0.0, |p| p.aspect_ratio),
+                    label_of(c),
+                )
+            })
             .collect();
         keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         keyed.dedup_by(|a, b| a.1 == b.1);
         let mut columns = Vec::new();
-        for mech in [ParticleMechanics::Fixed, ParticleMechanics::Rigid, ParticleMechanics::Soft] {
+        for mech in [
+            ParticleMechanics::Fixed,
+            ParticleMechanics::Rigid,
+            ParticleMechanics::Soft,
+        ] {
             let mut in_col: Vec<&Case> = members
                 .iter()
                 .copied()
@@ -388,10 +408,13 @@ fn write_panels(root: &Path, cases: &[Case]) -> Result<FigureFiles, CasesError> 
             root,
             &format!("panels_{stem_cell}_cell_{stem_shape}_particles"),
             &PanelsFigure {
-                title: format!("{cellcap} cell over {adj} particles: fixed, rigid and soft, by thickness"),
+                title: format!(
+                    "{cellcap} cell over {adj} particles: fixed, rigid and soft, by thickness"
+                ),
                 footnote: format!(
                     "sweep {} · {} cases · N_H = {}",
-                    root.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned()),
+                    root.file_name()
+                        .map_or(String::new(), |n| n.to_string_lossy().into_owned()),
                     members.len(),
                     n_h.join(", ")
                 ),

@@ -166,9 +166,17 @@ pub const STUDY_VALUES: &[StudyValue] = &[
 /// Families a configuration belongs to (several: a circular cell over a particle is also compared with the
 /// Cell Alone mark).
 pub fn families(cfg: &SceneConfig) -> Vec<Family> {
-    let circular_cell = cfg.cell.as_ref().is_some_and(|c| c.shape == CellShape::Circular);
+    let circular_cell = cfg
+        .cell
+        .as_ref()
+        .is_some_and(|c| c.shape == CellShape::Circular);
     let mut out = Vec::new();
-    if circular_cell && matches!(cfg.scene, SceneKind::CellAlone | SceneKind::CellOverParticle) {
+    if circular_cell
+        && matches!(
+            cfg.scene,
+            SceneKind::CellAlone | SceneKind::CellOverParticle
+        )
+    {
         out.push(Family::CellAlone);
     }
     if let Some(p) = &cfg.particle
@@ -306,7 +314,8 @@ mod tests {
         c.particle.as_mut().unwrap().aspect_ratio = 1.0;
         c.cell.as_mut().unwrap().shape = CellShape::Parachute;
         assert!(
-            scene_title(&c).starts_with("Parachute-shaped cell over a rigid circular particle, d/b = 1"),
+            scene_title(&c)
+                .starts_with("Parachute-shaped cell over a rigid circular particle, d/b = 1"),
             "{}",
             scene_title(&c)
         );

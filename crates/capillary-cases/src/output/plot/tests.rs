@@ -27,7 +27,9 @@ pub(crate) fn xml_text(doc: &str) -> Vec<String> {
         let mut r = t;
         while let Some(i) = r.find('&') {
             out.push_str(&r[..i]);
-            let j = r[i..].find(';').unwrap_or_else(|| panic!("unterminated entity in {t:?}"));
+            let j = r[i..]
+                .find(';')
+                .unwrap_or_else(|| panic!("unterminated entity in {t:?}"));
             let ent = &r[i + 1..i + j];
             out.push_str(match ent {
                 "amp" => "&",
@@ -46,12 +48,17 @@ pub(crate) fn xml_text(doc: &str) -> Vec<String> {
     while let Some(i) = rest.find('<') {
         let text = &rest[..i];
         if !text.trim().is_empty() {
-            assert!(!stack.is_empty(), "character data outside the root: {text:?}");
-            texts.push(unescape(text));
+            assert!(
+                !stack.is_empty(),
+                "character data outside the root: {text:?}"
+            );
+            texts.push(unescape(text.trim()));
         }
         rest = &rest[i..];
         if rest.starts_with("<?") {
-            let j = rest.find("?>").expect("unterminated processing instruction");
+            let j = rest
+                .find("?>")
+                .expect("unterminated processing instruction");
             rest = &rest[j + 2..];
             continue;
         }
@@ -86,7 +93,9 @@ pub(crate) fn xml_text(doc: &str) -> Vec<String> {
         let tag = &rest[1..end];
         rest = &rest[end + 1..];
         if let Some(name) = tag.strip_prefix('/') {
-            let open = stack.pop().unwrap_or_else(|| panic!("closing </{name}> without an opening tag"));
+            let open = stack
+                .pop()
+                .unwrap_or_else(|| panic!("closing </{name}> without an opening tag"));
             assert_eq!(open, name.trim(), "mis-nested tags");
         } else {
             let self_closing = tag.ends_with('/');
@@ -97,7 +106,8 @@ pub(crate) fn xml_text(doc: &str) -> Vec<String> {
                 .expect("empty tag")
                 .to_string();
             assert!(
-                name.chars().all(|c| c.is_alphanumeric() || "-_:.".contains(c)),
+                name.chars()
+                    .all(|c| c.is_alphanumeric() || "-_:.".contains(c)),
                 "bad tag name {name:?}"
             );
             if stack.is_empty() {
@@ -124,7 +134,7 @@ fn sample_series(with_bonds: bool) -> TimeSeries {
             t_star: t,
             delta_p: Some(0.03 * (1.0 - (-t).exp())),
             r_over_h: Some(1.1 - 0.1 * t),
-            n_l: with_bonds.then(|| 1.0 - 0.1 * t),
+            n_l: with_bonds.then_some(1.0 - 0.1 * t),
             cell_center: None,
             particle_center: None,
         });
@@ -200,7 +210,7 @@ fn time_series_figure_has_its_curves_in_their_panels_and_labels_as_svg_text() {
     assert!(dark(&px, w, (0, w), (0, 48)) > 300);
 
     let svg = render_svg(&fig).unwrap();
-    let text = xml_text(&svg).join("\n");
+    let text = xml_text(&svg).join(" ");
     for needle in [
         "Circular cell over a soft rectangular particle, h/b = 0.25",
         T_LABEL,
@@ -233,8 +243,8 @@ fn marks_beyond_the_time_axis_are_listed_not_drawn() {
         study: study::values_for(&cfg),
         t_end: 1.0,
     };
-    let text = xml_text(&render_svg(&fig).unwrap()).join("\n");
-    assert!(text.contains("(beyond this run's time axis)"), "{text}");
+    let text = xml_text(&render_svg(&fig).unwrap()).join(" ");
+    assert!(text.contains("(beyond the time axis)"), "{text}");
     // only the δp panel (no r/H without a particle? r is recorded here, so two panels; no N_L)
     assert!(!text.contains(N_L_LABEL));
 }
@@ -277,20 +287,30 @@ fn shapes_figure_is_one_equal_aspect_panel_cropped_to_the_bodies() {
     // equal aspect: pixels per H equal on both axes to within the rounding of one pixel
     let sx = v.px.0 as f64 / (v.x.1 - v.x.0);
     let sy = v.px.1 as f64 / (v.y.1 - v.y.0);
-    assert!((sx - sy).abs() / sx < 1.0 / v.px.1 as f64 + 1e-12, "{sx} vs {sy}");
+    assert!(
+        (sx - sy).abs() / sx < 1.0 / v.px.1 as f64 + 1e-12,
+        "{sx} vs {sy}"
+    );
 
     let (w, h, px) = decode(&render_png(&fig).unwrap());
     assert_eq!((w, h), fig.size());
     // the first and last snapshot's colours (ramp ends) are in the panel; the walls are drawn
-    let panel_rows = (48, 48 + v.px.1 + ShapesFigure::X_AXIS + 2 * ShapesFigure::PAD);
+    let panel_rows = (
+        48,
+        48 + v.px.1 + ShapesFigure::X_AXIS + 2 * ShapesFigure::PAD,
+    );
     assert!(count(&px, w, (0, w), panel_rows, rgb(ramp(0.0))) > 100);
     assert!(count(&px, w, (0, w), panel_rows, rgb(ramp(1.0))) > 100);
     assert!(count(&px, w, (0, w), panel_rows, rgb(WALL_LINE)) > 500);
-    // the colour bar below the panel carries the ramp's middle
+    // the colour bar below the panel carries the ramp's middle (slice 60 of 120, coloured at its centre)
     let bar_rows = (panel_rows.1, h - 24);
-    assert!(count(&px, w, (0, w), bar_rows, rgb(ramp(0.5))) > 50);
+    assert!(count(&px, w, (0, w), bar_rows, rgb(ramp(60.5 / 120.0))) > 50);
+    assert_eq!(
+        count(&px, w, (0, w), panel_rows, rgb(ramp(60.5 / 120.0))),
+        0
+    );
 
-    let text = xml_text(&render_svg(&fig).unwrap()).join("\n");
+    let text = xml_text(&render_svg(&fig).unwrap()).join(" ");
     for needle in [
         "Circular cell over a soft rectangular particle, h/b = 0.25: outlines",
         "x/H [–]",
@@ -304,7 +324,10 @@ fn shapes_figure_is_one_equal_aspect_panel_cropped_to_the_bodies() {
 
 #[test]
 fn overview_and_panel_figures_render_with_their_labels() {
-    let bars = vec![("a".to_string(), Some(0.02)), ("b [failed]".to_string(), None)];
+    let bars = vec![
+        ("a".to_string(), Some(0.02)),
+        ("b [failed]".to_string(), None),
+    ];
     let fig = OverviewFigure {
         title: "Sweep overview: largest cell stretching".into(),
         value_label: "δp_max [–]".into(),
@@ -313,8 +336,11 @@ fn overview_and_panel_figures_render_with_their_labels() {
     };
     let (w, h, px) = decode(&render_png(&fig).unwrap());
     assert_eq!((w, h), fig.size());
-    assert!(count(&px, w, (520, w), (48, h), [30, 90, 200]) > 1000, "bar drawn");
-    let text = xml_text(&render_svg(&fig).unwrap()).join("\n");
+    assert!(
+        count(&px, w, (520, w), (48, h), [30, 90, 200]) > 1000,
+        "bar drawn"
+    );
+    let text = xml_text(&render_svg(&fig).unwrap()).join(" ");
     assert!(text.contains("δp_max [–]") && text.contains("b [failed]  – (no cell)"));
 
     let s1 = sample_series(true);
@@ -348,13 +374,32 @@ fn overview_and_panel_figures_render_with_their_labels() {
         t_end: 5.0,
     };
     let (w, h, px) = decode(&render_png(&fig).unwrap());
-    assert_eq!((w, h), (2 * COL_W + PANEL_LEGEND_W, 48 + 24 + 34 + 2 * ROW_H));
+    assert_eq!(
+        (w, h),
+        (2 * COL_W + PANEL_LEGEND_W, 48 + 24 + 34 + 2 * ROW_H)
+    );
     let top = (48 + 34, 48 + 34 + ROW_H);
-    assert!(count(&px, w, (0, COL_W), top, rgb(CASE_COLORS[0])) > 100, "column 1 curve");
-    assert!(count(&px, w, (COL_W, 2 * COL_W), top, rgb(CASE_COLORS[1])) > 100, "column 2 curve");
-    assert_eq!(count(&px, w, (COL_W, 2 * COL_W), top, rgb(CASE_COLORS[0])), 0);
-    let text = xml_text(&render_svg(&fig).unwrap()).join("\n");
-    for needle in ["rigid particles", "soft particles", DELTA_P_LABEL, N_L_LABEL, T_LABEL, "h/b = 0.5"] {
+    assert!(
+        count(&px, w, (0, COL_W), top, rgb(CASE_COLORS[0])) > 100,
+        "column 1 curve"
+    );
+    assert!(
+        count(&px, w, (COL_W, 2 * COL_W), top, rgb(CASE_COLORS[1])) > 100,
+        "column 2 curve"
+    );
+    assert_eq!(
+        count(&px, w, (COL_W, 2 * COL_W), top, rgb(CASE_COLORS[0])),
+        0
+    );
+    let text = xml_text(&render_svg(&fig).unwrap()).join(" ");
+    for needle in [
+        "rigid particles",
+        "soft particles",
+        DELTA_P_LABEL,
+        N_L_LABEL,
+        T_LABEL,
+        "h/b = 0.5",
+    ] {
         assert!(text.contains(needle), "SVG text has {needle:?}");
     }
 }
@@ -402,12 +447,24 @@ fn redraw_rewrites_the_figures_of_a_run_directory_from_its_files() {
         .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(names, ["shapes.png", "shapes.svg", "timeseries.png", "timeseries.svg"]);
+    assert_eq!(
+        names,
+        [
+            "shapes.png",
+            "shapes.svg",
+            "timeseries.png",
+            "timeseries.svg"
+        ]
+    );
     for f in &files {
         assert!(f.is_file());
     }
     let svg = std::fs::read_to_string(dir.join("timeseries.svg")).unwrap();
-    assert!(xml_text(&svg).iter().any(|t| t.contains(&study::scene_title(&cfg))));
+    assert!(
+        xml_text(&svg)
+            .iter()
+            .any(|t| t.contains(&study::scene_title(&cfg)))
+    );
     // bad directories: a typed error naming DIR, nothing written
     let empty = dir.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
