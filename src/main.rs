@@ -145,6 +145,13 @@ enum Command {
         #[arg(long)]
         jobs: Option<usize>,
     },
+    /// Redraw the figures of a run or sweep directory from its files (timeseries.csv, config.toml, shapes.json):
+    /// a run's timeseries.{png,svg} and shapes.{png,svg}; a sweep's case figures (Cell Alone baseline),
+    /// overview_*.{png,svg} and the multi-case panels panels_*.{png,svg}. Exit status 2 if DIR is neither.
+    Plot {
+        /// Run directory (out/<scene>/) or sweep directory (out/<sweep>/).
+        dir: PathBuf,
+    },
     /// List the registered scenes.
     Scenes,
     /// Validate a scene and print its parameter table (writes nothing).
@@ -523,6 +530,14 @@ fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) 
     Ok(())
 }
 
+/// `capillary plot DIR`: redraws the figures of a run or sweep directory and lists the files written.
+fn plot_dir(dir: &Path) -> Result<()> {
+    for f in capillary_cases::output::plot::redraw(dir)? {
+        out_line(&format!("wrote {}", f.display()))?;
+    }
+    Ok(())
+}
+
 fn cmd_info(scene: &str, sets: &[String], preset: Option<&str>) -> Result<()> {
     let cfg = load_scene(Some(scene), sets, preset)?;
     let conv = cfg.validate()?;
@@ -685,6 +700,7 @@ fn main() {
             preset,
         }),
         Command::Sweep { sweep, out, jobs } => cmd_sweep(sweep, out, jobs),
+        Command::Plot { dir } => plot_dir(&dir),
         Command::Scenes => SCENES
             .iter()
             .try_for_each(|e| out_line(&format!("{:<26} {}", e.name, e.summary))),

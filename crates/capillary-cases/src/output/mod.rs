@@ -9,7 +9,8 @@
 //! | `parameters.md`, `parameters.csv` | the Table-1-form parameter table ([`crate::table::ParameterTable`]) |
 //! | `timeseries.csv` | `δp`, `r/H`, `N_L/N_L,0` against `t u_max/H` ([`crate::observables::TimeSeries::to_csv`]) |
 //! | `summary.json` | [`crate::observables::Summary`]; its presence marks a finished case (sweeps skip it when `config.hash` matches) |
-//! | `timeseries.png`, `shapes.png` | figures ([`plot`]) |
+//! | `timeseries.{png,svg}`, `shapes.{png,svg}` | figures (`plot`, with the `plots` feature), redrawn by `capillary plot DIR` |
+//! | `shapes.json` | the outline snapshots of the shape figure ([`figdata::ShapeRecord`]) |
 //! | `vtk/fluid_<n>.vti`, `vtk/bodies_<n>.vtp`, `vtk/bonds_<n>.vtp`, `run.pvd` | VTK snapshots and their collection ([`vtk`], [`snapshot`]) |
 //! | `provenance.json` | [`crate::provenance::Provenance`] of the run (covers `config.toml` and `timeseries.csv`) |
 //! | `checkpoint.json` | last checkpoint, with the configuration hash and canonical configuration that wrote it |
@@ -29,6 +30,7 @@
 //! `provenance.json` covers it.
 
 pub mod atomic;
+pub mod figdata;
 #[cfg(feature = "plots")]
 pub mod plot;
 pub mod snapshot;
