@@ -1,6 +1,6 @@
 //! Plain Poiseuille channel in the study's units: build the registered `channel_poiseuille` scene at a coarse
 //! resolution, run a few hundred steps and compare the centre-line velocity with the analytic u_max
-//! (physics.md §9.1).
+//! (docs/model.md §9.1).
 //!
 //! `cargo run --release --example channel_flow`
 

@@ -276,7 +276,7 @@ fn sigma_map(steps: u64) -> Map {
                 .map(|&re| {
                     let mut cfg = sigma_scene(re);
                     if sigma.is_infinite() {
-                        // σ = ∞ is the fixed particle (physics.md §7.2), not a number
+                        // σ = ∞ is the fixed particle (docs/model.md §7.2), not a number
                         cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Fixed;
                     } else {
                         cfg.adhesion.as_mut().unwrap().sigma_tilde = sigma;
@@ -307,7 +307,7 @@ fn sigma_scene(re: f64) -> SceneConfig {
     cfg.lattice.mach_limit = 0.3;
     cfg.particle.as_mut().unwrap().mechanics = ParticleMechanics::Rigid;
     // the rigid particle's spacing of the registered rigid scenes and of `tests/stability.rs` (particle_alone's
-    // 1Δx is its soft particle's; with the hard particle–wall cut-off before the seventh session, the rigid
+    // 1Δx is its soft particle's; with the former hard particle–wall cut-off, the rigid
     // particle reached the wall by step 139 at 1Δx)
     cfg.particle.as_mut().unwrap().marker_spacing = 0.5;
     if cfg.adhesion.is_none() {

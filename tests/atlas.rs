@@ -51,7 +51,7 @@ fn quick_atlas_errors_fall_with_resolution_and_outputs_parse() {
     let failures = failures.into_inner().unwrap();
     assert!(failures.is_empty(), "quick atlas runs failed: {failures:?}");
 
-    // --- Poiseuille (analytic, physics.md §9.1) ---
+    // --- Poiseuille (analytic, docs/model.md §9.1) ---
     // pressure-driven Zou–He channel: the compressibility error ∝ Ma² ∝ N_H⁻² in diffusive scaling
     let p = ladder(&rows, "poiseuille", "n_h");
     assert_decreasing(&p, "pressure-driven Poiseuille L2 error");
@@ -81,7 +81,7 @@ fn quick_atlas_errors_fall_with_resolution_and_outputs_parse() {
             "bounce-back BGK τ = 1, N_H = {n}: L2 error {e:.5e}, analytic slip predicts {want:.5e} (within 1 %)"
         );
     }
-    // force-driven with Zou–He on-node walls: exact to round-off (physics.md §9.1 B: < 1e-6)
+    // force-driven with Zou–He on-node walls: exact to round-off (docs/model.md §9.1 B: < 1e-6)
     for (n, e) in ladder(&rows, "poiseuille", "n_h@force_zou_he") {
         assert!(
             e < 1e-9,

@@ -1,7 +1,7 @@
 //! The README's first command, end to end: `capillary run` with no argument runs the embedded default scene (a
 //! circular cell over a soft adhering particle, h/b = 0.25) to t·u_max/H = 5 and leaves the CSV time series, the
 //! PNG figures, the VTK collection and the JSON summary in `out/<scene>/`. The outcomes are checked against the
-//! study's qualitative picture (physics.md §9.5): the cell stretches, approaches and passes the particle, the
+//! study's qualitative picture (docs/model.md §9.5): the cell stretches, approaches and passes the particle, the
 //! soft particle keeps bonds at the end (the study keeps the soft h/b = 0.25 particle attached).
 //!
 //! Cost: the whole default run, 540 000 coupled steps on a 301 × 31 lattice (about 2 minutes on a quiet 2-core
@@ -65,7 +65,7 @@ fn capillary_run_without_arguments_completes_the_default_scene_with_every_output
     let dp = num("delta_p_max");
     assert!(
         dp > 0.005 && dp < 0.2,
-        "δp max = {dp}: the cell must stretch (study: 0.034–0.088 across the matrix, physics.md §9.5), by less than 20 %"
+        "δp max = {dp}: the cell must stretch (study: 0.034–0.088 across the matrix, docs/model.md §9.5), by less than 20 %"
     );
     let (r0, rmin) = (num("r0_over_h"), num("r_min_over_h"));
     assert!(

@@ -159,7 +159,7 @@ fn long_run(steps: u64) {
     }
     assert!(
         err < 1e-6,
-        "Poiseuille L∞ error {err:e} > 1e-6 of u_max after {steps} steps (analytic, physics.md §9.1 B)"
+        "Poiseuille L∞ error {err:e} > 1e-6 of u_max after {steps} steps (analytic, docs/model.md §9.1 B)"
     );
 }
 
@@ -182,7 +182,7 @@ fn ca_upper_edge_inside_runs_outside_is_refused() {
 
 #[test]
 fn ca_lower_edge_seed_value_runs_stiffer_is_refused_naming_ca() {
-    // inside: the seed's Ca = 1e-3 (K_s = ν u_max/Ca = 0.087 lu <= 0.1 at Re 0.05) holds its area to 5 %
+    // inside: the study's Ca = 1e-3 (K_s = ν u_max/Ca = 0.087 lu <= 0.1 at Re 0.05) holds its area to 5 %
     assert_stable(&cell(1.0, 1e-3), "cell Ca = 1e-3, τ = 1");
     // just outside: Ca = 8e-4 (K_s = 0.109 > 0.1, the explicit-coupling bound of capillary-cases) is refused
     assert_refused(&cell(1.0, 8e-4), "cell.ca", "cell Ca = 8e-4, τ = 1");
@@ -330,12 +330,11 @@ fn reynolds_edge_inside_is_accepted_outside_is_refused() {
 
 #[test]
 fn weak_bonds_on_a_coarse_grid_are_stopped_at_the_wall_not_garbage() {
-    // The seed's σ̃ = 1 at N_H = 12 with the exponential MLS weight (the default until the fifth session) and the
-    // particle–wall repulsion cut off hard (the default until the seventh session; its jump at the 6.25 nm
+    // The study's σ̃ = 1 at N_H = 12 with the exponential MLS weight (the former default) and the
+    // particle–wall repulsion cut off hard (the former default; its jump at the 6.25 nm
     // cut-off is C·100^(5/2) = 0.88 lu at N_H = 12): the rigid particle sinks into the wall; the wall contact
     // stops it with a typed error naming the vertex and its signed distance (measured at step 193). Both
-    // repulsion laws are pinned with `contact.rigid_particle_wall = "repulsion"` (the default until the eighth
-    // session); the default constraint is checked last.
+    // repulsion laws are pinned with `contact.rigid_particle_wall = "repulsion"` (the former default); the default constraint is checked last.
     let mut cfg = particle(0.1, 1.0);
     cfg.ibm.kernel = capillary::capillary_cases::config::KernelKind::MlsExponential;
     cfg.contact.particle_wall_truncation = capillary::membrane::Truncation::Hard;
@@ -347,14 +346,13 @@ fn weak_bonds_on_a_coarse_grid_are_stopped_at_the_wall_not_garbage() {
         "σ̃ = 1, Re = 0.1, N_H = 12, mls_exponential, hard cut-off",
     );
     assert!(o.message().contains("from the wall"), "{}", o.message());
-    // the force-shifted contact (default) removes that kick: the same particle stays out of the wall (measured,
-    // seventh session; docs/stability.md, gap 4)
+    // the force-shifted contact (default) removes that kick: the same particle stays out of the wall (measured; docs/stability.md, gap 4)
     cfg.contact.particle_wall_truncation = capillary::membrane::Truncation::ForceShifted;
     assert_stable(
         &scene_outcome(&cfg, SCENE_STEPS, 100),
         "σ̃ = 1, Re = 0.1, N_H = 12, mls_exponential, force-shifted contact",
     );
-    // the non-penetration constraint (default for rigid particles since the eighth session) holds the particle
+    // the non-penetration constraint (default for rigid particles) holds the particle
     // even with the hard-cut-off law configured, since the constrained rigid particle feels no repulsion
     cfg.contact.particle_wall_truncation = capillary::membrane::Truncation::Hard;
     cfg.contact.rigid_particle_wall =
@@ -427,7 +425,7 @@ fn particle_wall_gap_edges() {
             );
         }
     }
-    // just inside: the seed's 12.5 nm gap; the fixed particle runs stably; the soft one is never garbage (measured
+    // just inside: the study's 12.5 nm gap; the fixed particle runs stably; the soft one is never garbage (measured
     // at N_H = 12: stable before capillary-cases 3f6cc19, stopped at step 237 by IbmError::OutsideDomain after it,
     // refused by the explicit K_s bound naming particle.ca after 53eb8d0)
     let mut cfg = particle(0.1, 1.0);
@@ -474,7 +472,7 @@ fn cell_width_edges() {
         c.phys_center[1] = 0.5 * h;
         scene_outcome(&cfg, SCENE_STEPS, 100)
     };
-    // the seed's 7 µm cell in the 7.5 µm channel (d/H = 0.933) runs at N_H = 16; 0.95 does not clear the walls by
+    // the study's 7 µm cell in the 7.5 µm channel (d/H = 0.933) runs at N_H = 16; 0.95 does not clear the walls by
     // Δx/2 there but does at N_H = 32; d = H is refused outright
     assert_stable(&width(16, 0.9333), "d/H = 0.933, N_H = 16");
     assert_refused(

@@ -1,4 +1,4 @@
-//! Schäfer & Turek (1996) benchmark 2D-1, Re = 20 (physics.md §9.3): lbm-core + ibm-mls with a fixed,
+//! Schäfer & Turek (1996) benchmark 2D-1, Re = 20 (docs/model.md §9.3): lbm-core + ibm-mls with a fixed,
 //! direct-forced cylinder.
 //!
 //! Set-up in lattice units (as `crates/ibm-mls/tests/schafer_turek.rs`): D = N_D, channel 22 N_D × 4.1 N_D

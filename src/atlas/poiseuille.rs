@@ -1,4 +1,4 @@
-//! Plane Poiseuille flow against the analytic parabola (physics.md §9.1), lbm-core alone.
+//! Plane Poiseuille flow against the analytic parabola (docs/model.md §9.1), lbm-core alone.
 //!
 //! Diffusive scaling: at fixed τ and channel Reynolds number `Re = u_max H/ν`, `u_max = Re ν/H`, so the Mach
 //! number falls as `1/N_H` and the steps to a given diffusive time `t ν/H²` grow as `N_H²`.

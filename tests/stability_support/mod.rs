@@ -123,7 +123,7 @@ pub fn base_scene(name: &str, n_h: usize) -> SceneConfig {
         .unwrap_or_else(|e| panic!("registered scene {name}: {e}"));
     cfg.lattice.n_h = n_h;
     if cfg.cell.is_some() && n_h < 28 {
-        // keep the seed's Ca = 1e-3 inside the explicit membrane bound K_s = ν u_max/Ca <= 0.1 on coarse grids:
+        // keep the study's Ca = 1e-3 inside the explicit membrane bound K_s = ν u_max/Ca <= 0.1 on coarse grids:
         // at N_H = 16, τ = 1 the registered Re 0.1 gives K_s = 0.174, Re 0.05 gives 0.087
         cfg.lattice.simulated_re = Some(0.05);
     }
@@ -342,7 +342,7 @@ pub fn cavity_outcome(tau: f64, mach: f64, n: usize, steps: u64) -> Outcome {
     }
 }
 
-/// Force-driven periodic channel (physics.md §9.1 B) of `nx × ny` nodes with Zou–He walls, τ = `tau`, centre-line
+/// Force-driven periodic channel (docs/model.md §9.1 B) of `nx × ny` nodes with Zou–He walls, τ = `tau`, centre-line
 /// velocity `u_max`: returns the solver after `steps` steps with its default check interval, or the error.
 pub fn periodic_channel(
     nx: usize,

@@ -1,16 +1,16 @@
 //! Stochastic, force-dependent ligand–receptor bond kinetics between a body and flat receptor-coated walls
-//! (physics.md §6.4, §7), with counter-based random draws that make every run reproducible bitwise.
+//! (docs/model.md §6.4, §7), with counter-based random draws that make every run reproducible bitwise.
 //!
 //! # Scope
 //! Stands alone: no fluid, no membrane. It takes the body's vertex positions (a closed counter-clockwise chain,
-//! physics.md §5.1) and returns forces. Per body, a [`BondPopulation`] holds the ligand sites ([`Ligand`]: an
+//! docs/model.md §5.1) and returns forces. Per body, a [`BondPopulation`] holds the ligand sites ([`Ligand`]: an
 //! element index and a fraction along it, chosen by a ligand density with [`ligands_from_density`]), their
 //! bond states and the rate law; a [`Substrate`] is a list of straight receptor-bearing [`Wall`]s (either
 //! channel wall, or any line).
 //!
 //! # Model
 //! - Bond length `y` = gap from the ligand site to the wall along the wall normal (centroid-to-wall gap when the
-//!   fraction is ½ [assumption, physics.md §6.4]). Formation only for `0 ≤ y < y_cr` (y_cr = 25 nm in the
+//!   fraction is ½ [assumption, docs/model.md §6.4]). Formation only for `0 ≤ y < y_cr` (y_cr = 25 nm in the
 //!   study).
 //! - Spring force on the body `F = −σ (y − λ) n`, n the wall normal into the fluid, λ = y_cr/2
 //!   ([`BondSpring`]), split to the element's vertices: a stretched bond pulls the body toward the wall.
@@ -23,10 +23,10 @@
 //! # Units
 //! Unit-agnostic: any consistent set of length, time and energy. Rates [1/time], lengths \[length\], σ
 //! [force/length = energy/length²], k_BT \[energy\], γ \[length\], forces \[force\]. In the coupled solver these are
-//! lattice units (physics.md §2.1: σ_lu = σ̃ ν_lu²/N_H, rates × Δt_SI).
+//! lattice units (docs/model.md §2.1: σ_lu = σ̃ ν_lu²/N_H, rates × Δt_SI).
 //!
 //! # Reproducibility
-//! The uniform used by ligand `id` at step `n` depends only on `(seed, id, n)` (ChaCha8 keyed by the seed,
+//! The uniform used by ligand `id` at step `n` depends only on `(seed, id, n)` (ChaCha8 keyed by the kinetics seed,
 //! stream = id, word position 2n; see [`rng`]). Decisions are taken on the state at the start of a step and
 //! committed together. So histories do not depend on ligand order or thread count, and
 //! [`PopulationState`] (seed + bonds + counters, serde) is the whole dynamic state.

@@ -6,9 +6,9 @@ use crate::{Pt2, Vec2};
 
 /// A ligand site on element `element` of a closed chain, at `fraction` along it.
 ///
-/// Element `e` of a chain of `n` vertices joins vertex `e` to vertex `(e + 1) mod n` (physics.md §5.1; CCW
+/// Element `e` of a chain of `n` vertices joins vertex `e` to vertex `(e + 1) mod n` (docs/model.md §5.1; CCW
 /// order). The site is `x = (1 − f) v_e + f v_{e+1}` with `f = fraction ∈ [0, 1]`; `f = ½` is the element
-/// centroid, the study's reading of the bond anchor [assumption, physics.md §6.4]. A bond force at the site is
+/// centroid, the study's reading of the bond anchor [assumption, docs/model.md §6.4]. A bond force at the site is
 /// split `(1 − f)` to `v_e` and `f` to `v_{e+1}` (½/½ at the centroid), which preserves total force and
 /// moment.
 ///
@@ -86,7 +86,7 @@ pub enum LigandPattern {
 }
 
 /// One ligand (id = element index) on each selected element of `elements`, at `fraction` along it, selected
-/// with density `rho_l` (fraction of candidate elements carrying a ligand, physics.md §2.2: ρ_L = 0.5 in the
+/// with density `rho_l` (fraction of candidate elements carrying a ligand, docs/model.md §2.2: ρ_L = 0.5 in the
 /// study) by `pattern`.
 ///
 /// # Errors
@@ -160,9 +160,9 @@ mod tests {
                 assert!(hi - lo <= 1, "n = {n}, ρ = {rho}: gaps {lo}..{hi} not even");
             }
         }
-        // The seed's 60 ligands: 120 base elements at ρ_L = 0.5 (physics.md §2.2).
+        // The study's 60 ligands: 120 base elements at ρ_L = 0.5 (docs/model.md §2.2).
         let l = ligands_from_density(0..120, 0.5, LigandPattern::Regular, 0.5).unwrap();
-        assert_eq!(l.len(), 60, "N_L,0 = 60 (physics.md §1.1)");
+        assert_eq!(l.len(), 60, "N_L,0 = 60 (docs/model.md §1.1)");
     }
 
     #[test]

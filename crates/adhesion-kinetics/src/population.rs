@@ -13,11 +13,11 @@ use crate::{Pt2, Vec2};
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum KineticsMode<R> {
-    /// Stochastic formation and rupture with the given rate law (physics.md §7.1).
+    /// Stochastic formation and rupture with the given rate law (docs/model.md §7.1).
     Kinetic(R),
     /// Infinite bond strength: a free ligand in the capture window binds at once (no draw), bonds never
     /// break, no rate is evaluated. This is the bond side of the study's σ = ∞ case; the study also holds the
-    /// body immobile (physics.md §7.2), which is the rigid-body integrator's job, not this crate's. Bond
+    /// body immobile (docs/model.md §7.2), which is the rigid-body integrator's job, not this crate's. Bond
     /// forces still follow the spring's finite σ.
     Permanent,
     /// No adhesion at all: `update` only advances the step counter and clock, no ligand is visited, no bond
@@ -56,7 +56,7 @@ impl Default for KineticsOptions {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum BondGeometry {
-    /// The study's eq. 13 (physics.md §6.4): length `y = (x_l − o)·n`, the site's gap to the wall, and force
+    /// The study's eq. 13 (docs/model.md §6.4): length `y = (x_l − o)·n`, the site's gap to the wall, and force
     /// `F = −σ(y − λ) n` along the wall normal. A bond then resists only wall-normal motion: a bonded body can
     /// slide along the wall without stretching it.
     #[default]
@@ -331,7 +331,7 @@ impl<R: RateLaw> BondPopulation<R> {
     }
 
     /// Binds every free ligand whose site is in the capture window of a wall, deterministically and without
-    /// advancing the clock: the initial condition "base bonds start closed" (physics.md §1.3 item 6). Bonds
+    /// advancing the clock: the initial condition "base bonds start closed" (docs/model.md §1.3 item 6). Bonds
     /// are stamped with the current time and update count; no event is recorded. Does nothing in
     /// [`KineticsMode::Off`]. Returns the number of bonds formed.
     ///
@@ -376,7 +376,7 @@ impl<R: RateLaw> BondPopulation<R> {
     ///
     /// For each bond to wall `w` (normal `n`, pointing into the fluid) with the site at gap `y`:
     /// `F = −σ (y − λ) n`, split `(1 − f)` to vertex `e` and `f` to vertex `e + 1` (f = the ligand's fraction;
-    /// ½/½ for the centroid, physics.md §6.4). A stretched bond (y > λ) pulls the body toward the wall. Nothing
+    /// ½/½ for the centroid, docs/model.md §6.4). A stretched bond (y > λ) pulls the body toward the wall. Nothing
     /// is added in [`KineticsMode::Off`].
     ///
     /// # Errors
@@ -517,7 +517,7 @@ impl<R> BondPopulation<R> {
     }
 
     /// N_L / N_L,0 for a reference count `n_l0` (the study reports N_L as a fraction of N_L,0 = 60,
-    /// physics.md §1.1).
+    /// docs/model.md §1.1).
     ///
     /// # Errors
     /// [`AdhesionError::InvalidParameter`] if `n_l0` is 0.

@@ -1,5 +1,5 @@
 //! Force-dependent formation and rupture rates: the [`RateLaw`] trait, the Dembo spring model, Bell's model and
-//! constant rates (physics.md §7.1).
+//! constant rates (docs/model.md §7.1).
 //!
 //! Units: rates in 1/time, stretches in length, σ in force/length, k_BT in energy, γ in length, all in one
 //! consistent unit system (lattice units in the coupled solver). Per-step probabilities are
@@ -11,7 +11,7 @@ use crate::error::{AdhesionError, non_negative, positive};
 ///
 /// Both rates are functions of the stretch `Δy = y − λ` of the (possible) bond, where `y` is the site's gap to
 /// the wall and λ the spring's rest length, and of the spring constant σ of the population's
-/// [`crate::BondSpring`] (passed in, so that the force and the rates always use the same σ, physics.md §7.2).
+/// [`crate::BondSpring`] (passed in, so that the force and the rates always use the same σ, docs/model.md §7.2).
 ///
 /// Contract: for finite input both methods return a rate that is `≥ 0` (possibly `+∞` on overflow, which the
 /// population reports as [`AdhesionError::RateStepTooLarge`]); never NaN.
@@ -37,7 +37,7 @@ pub fn step_probability(k: f64, dt: f64) -> f64 {
     -(-k * dt).exp_m1()
 }
 
-/// Slip, ideal or catch character of a Dembo bond (physics.md §7.1).
+/// Slip, ideal or catch character of a Dembo bond (docs/model.md §7.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum BondRegime {
@@ -49,7 +49,7 @@ pub enum BondRegime {
     Catch,
 }
 
-/// Dembo's spring-bond model (Dembo et al. 1988, Proc. R. Soc. B 234:55; physics.md §7.1):
+/// Dembo's spring-bond model (Dembo et al. 1988, Proc. R. Soc. B 234:55; docs/model.md §7.1):
 ///
 /// ```text
 /// k_f(Δy) = k_f0 · exp(−σ_ts Δy² / (2 k_BT))
@@ -61,8 +61,8 @@ pub enum BondRegime {
 /// constant σ and rest length λ are those of the population's [`crate::BondSpring`]; σ_ts is the
 /// transition-state stiffness: σ > σ_ts slip, σ = σ_ts ideal, σ < σ_ts catch.
 ///
-/// The seed fixes only `k_f0/k_r0 = 8.5×10³` (physics.md §1.1); absolute k_f0, k_r0, σ_ts and k_BT are open
-/// choices (physics.md §10). The authors' exact form is not verified (physics.md §7.1).
+/// The study fixes only `k_f0/k_r0 = 8.5×10³` (docs/model.md §1.1); absolute k_f0, k_r0, σ_ts and k_BT are open
+/// choices (docs/model.md §10). The authors' exact form is not verified (docs/model.md §7.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Dembo {
@@ -72,7 +72,7 @@ pub struct Dembo {
     pub k_r0: f64,
     /// Transition-state spring constant σ_ts [force/length], finite and ≥ 0.
     pub sigma_ts: f64,
-    /// Thermal energy k_BT \[energy\], finite and > 0 (k_BT(310 K) = 3.96×10⁻⁷ ρν²H, physics.md §1.2).
+    /// Thermal energy k_BT \[energy\], finite and > 0 (k_BT(310 K) = 3.96×10⁻⁷ ρν²H, docs/model.md §1.2).
     pub k_bt: f64,
 }
 
@@ -124,7 +124,7 @@ impl RateLaw for Dembo {
     }
 }
 
-/// Bell's model (Bell 1978, Science 200:618; as used by Chang, Tees & Hammer 2000; physics.md §7.1):
+/// Bell's model (Bell 1978, Science 200:618; as used by Chang, Tees & Hammer 2000; docs/model.md §7.1):
 ///
 /// ```text
 /// k_r(F) = k_r0 · exp(γ |F| / k_BT),   F = σ (y − λ)
@@ -190,7 +190,7 @@ impl RateLaw for Bell {
     }
 }
 
-/// Force-independent rates (the two-state chain of physics.md §7.3; also a reference for tests).
+/// Force-independent rates (the two-state chain of docs/model.md §7.3; also a reference for tests).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ConstantRates {
@@ -230,7 +230,7 @@ impl RateLaw for ConstantRates {
     }
 }
 
-/// A run-time choice among the crate's laws (e.g. read from a scene config, physics.md §10 item 2), with
+/// A run-time choice among the crate's laws (e.g. read from a scene config, docs/model.md §10 item 2), with
 /// static dispatch by `match`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -10,7 +10,7 @@
 //! fresh `ChaCha8Rng::seed_from_u64(seed)` with `set_stream(id)`, whatever was drawn before, by whichever
 //! thread, in whichever order. This is what makes histories independent of the processing order and of the
 //! thread count, and what lets a restored checkpoint continue identically: there is no generator state to
-//! save, only the seed.
+//! save, only the kinetics seed.
 //!
 //! [`CounterRng`] computes just the ChaCha8 block that holds the word (about 30 ns a draw here), bitwise equal to
 //! seeking a `ChaCha8Rng` (tested), instead of the four blocks a `ChaCha8Rng` refills after every seek.
@@ -45,8 +45,8 @@ pub fn unit_interval(word: u64) -> f64 {
 /// low word first), with the 8-round ChaCha function (Bernstein 2008; state layout: 4 constant words, 8 key
 /// words, 64-bit block counter, 64-bit stream id). That is a quarter of the work of seeking a
 /// [`ChaCha8Rng`], which always refills four blocks; the tests check that the words are bitwise those of
-/// `ChaCha8Rng` with `set_stream(stream)` and `set_word_pos(2·step)`, including the golden values of
-/// `deps.md`. Holds only the key: no state between calls, `Copy`, no heap.
+/// `ChaCha8Rng` with `set_stream(stream)` and `set_word_pos(2·step)`, including pinned golden values
+/// of ChaCha8. Holds only the key: no state between calls, `Copy`, no heap.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CounterRng {
     key: [u32; 8],
@@ -139,7 +139,7 @@ mod tests {
     use super::*;
     use rand::Rng;
 
-    /// Golden values from /work/shared/deps.md: ChaCha8, seed 42, stream 7, first three u64 outputs.
+    /// Pinned golden values of rand_chacha's ChaCha8Rng: ChaCha8, seed 42, stream 7, first three u64 outputs.
     const GOLDEN: [u64; 3] = [
         2370525664269707216,
         6019739031913071421,
@@ -154,7 +154,7 @@ mod tests {
             assert_eq!(
                 seq.next_u64(),
                 *g,
-                "sequential ChaCha8 output {i} differs from deps.md golden value"
+                "sequential ChaCha8 output {i} differs from the pinned golden value"
             );
         }
         let c = CounterRng::new(42);

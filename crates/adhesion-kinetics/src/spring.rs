@@ -1,11 +1,11 @@
-//! The bond spring: stiffness σ, rest length λ and capture distance y_cr (physics.md §6.4, §7).
+//! The bond spring: stiffness σ, rest length λ and capture distance y_cr (docs/model.md §6.4, §7).
 
 use crate::error::{AdhesionError, non_negative, positive};
 
 /// Linear spring of a ligand–receptor bond, with the capture distance for formation.
 ///
 /// - Force on the body from a bond of length `y` (gap from site to wall, along the wall normal `n`, which points
-///   from the wall into the fluid): `F = −σ (y − λ) n` (physics.md §6.4, seed eq. 13). A stretched bond
+///   from the wall into the fluid): `F = −σ (y − λ) n` (docs/model.md §6.4, study eq. 13). A stretched bond
 ///   (`y > λ`) pulls the body toward the wall, a compressed one (`y < λ`) pushes it away; the magnitude is
 ///   `σ |y − λ|`.
 /// - A free ligand can bind only while its gap lies in the capture window `0 ≤ y < y_cr` [assumption: the
@@ -13,7 +13,7 @@ use crate::error::{AdhesionError, non_negative, positive};
 ///   that exists keeps acting, and pushes such a site back out].
 ///
 /// Units: any consistent set (length L, energy E): `σ` [E/L² = force/length], `λ`, `y_cr` \[L\]. In the study
-/// (physics.md §1.1–1.2) σ = 1 in units of ρν²/H (= 1.92×10⁻⁴ N/m; in lattice units σ_lu = σ̃ ν_lu²/N_H),
+/// (docs/model.md §1.1–1.2) σ = 1 in units of ρν²/H (= 1.92×10⁻⁴ N/m; in lattice units σ_lu = σ̃ ν_lu²/N_H),
 /// y_cr = 25 nm and λ = y_cr,eq = y_cr/2 = 12.5 nm. The study's σ = ∞ case is not a stiffness: use
 /// [`crate::KineticsMode::Permanent`] (and a kinematically fixed body), not a huge σ.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,7 +42,7 @@ impl BondSpring {
         Ok(s)
     }
 
-    /// The study's reading: λ = y_cr / 2 (physics.md §1.1, "y_cr,eq = 0.5 y_cr").
+    /// The study's reading: λ = y_cr / 2 (docs/model.md §1.1, "y_cr,eq = 0.5 y_cr").
     ///
     /// # Errors
     /// As [`BondSpring::new`].
@@ -87,7 +87,7 @@ mod tests {
     #[test]
     fn study_spring_has_rest_length_half_the_capture_distance() {
         let s = BondSpring::with_half_rest_length(2.0, 25.0).unwrap();
-        assert_eq!(s.rest_length, 12.5, "λ = y_cr/2 (physics.md §1.1)");
+        assert_eq!(s.rest_length, 12.5, "λ = y_cr/2 (docs/model.md §1.1)");
         assert_eq!(s.tension(12.5), 0.0);
         assert_eq!(s.tension(20.0), 15.0, "σ(y − λ) = 2·7.5");
         assert_eq!(

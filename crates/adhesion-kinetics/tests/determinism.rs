@@ -146,7 +146,7 @@ fn restored_state_continues_identically() {
         saved.bonds.iter().any(|b| b.is_bound()),
         "checkpoint should hold closed bonds"
     );
-    let mut b = population(all_ligands(), 999); // the seed comes from the state
+    let mut b = population(all_ligands(), 999); // the kinetics seed comes from the state
     b.restore(saved).unwrap();
     assert_eq!(b.n_bound(), a.n_bound());
     let ra = run(&mut a, 250..500);

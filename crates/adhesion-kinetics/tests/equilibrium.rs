@@ -1,4 +1,4 @@
-//! Two-state chain at fixed separation (physics.md §7.3) and detailed balance of the Dembo rates (§7.1).
+//! Two-state chain at fixed separation (docs/model.md §7.3) and detailed balance of the Dembo rates (§7.1).
 
 mod common;
 
@@ -7,7 +7,7 @@ use adhesion_kinetics::{
 };
 use common::{flat_chain, vertex_ligands};
 
-/// Dembo rates written out from physics.md §7.1 (independently of the crate's implementation).
+/// Dembo rates written out from docs/model.md §7.1 (independently of the crate's implementation).
 fn dembo_reference(
     k_f0: f64,
     k_r0: f64,
@@ -33,30 +33,30 @@ fn dembo_rates_satisfy_detailed_balance_for_any_transition_state_stiffness() {
             assert!(
                 rel < 1e-12,
                 "k_f/k_r = {ratio} vs (k_f0/k_r0)exp(−σΔy²/2k_BT) = {boltzmann} (σ_ts = {sigma_ts}, Δy = {dy}): \
-                 rel {rel} > 1e-12 (detailed balance, physics.md §7.1)"
+                 rel {rel} > 1e-12 (detailed balance, docs/model.md §7.1)"
             );
             let (kf, kr) = dembo_reference(k_f0, k_r0, sigma, sigma_ts, k_bt, dy);
             assert!(
                 (law.k_on(dy, sigma) / kf - 1.0).abs() < 1e-14,
-                "k_f differs from physics.md §7.1"
+                "k_f differs from docs/model.md §7.1"
             );
             assert!(
                 (law.k_off(dy, sigma) / kr - 1.0).abs() < 1e-14,
-                "k_r differs from physics.md §7.1"
+                "k_r differs from docs/model.md §7.1"
             );
         }
     }
-    // The seed's zero-load affinity: k_f/(k_f + k_r) = 8500/8501 (physics.md §7.3).
+    // The study's zero-load affinity: k_f/(k_f + k_r) = 8500/8501 (docs/model.md §7.3).
     let law = Dembo::new(8.5e3, 1.0, 0.0, 1.0).unwrap();
     let pi = law.k_on(0.0, 1.0) / (law.k_on(0.0, 1.0) + law.k_off(0.0, 1.0));
     assert!(
         (pi - 0.999_882).abs() < 5e-7,
-        "zero-load bound fraction {pi} vs 0.999882 (physics.md §7.3)"
+        "zero-load bound fraction {pi} vs 0.999882 (docs/model.md §7.3)"
     );
 }
 
 /// N independent two-state sites at a fixed stretch, all free at n = 0. The bound probability after n steps is
-/// p_n = π(1 − rⁿ), π = P_f/(P_f + P_r), r = 1 − P_f − P_r (physics.md §7.3); the bound count is
+/// p_n = π(1 − rⁿ), π = P_f/(P_f + P_r), r = 1 − P_f − P_r (docs/model.md §7.3); the bound count is
 /// Binomial(N, p_n), standard error √(p_n(1 − p_n)/N).
 #[test]
 fn two_state_chain_relaxes_as_geometric_and_reaches_pf_over_pf_plus_pr() {
@@ -103,7 +103,7 @@ fn two_state_chain_relaxes_as_geometric_and_reaches_pf_over_pf_plus_pr() {
             assert!(
                 (frac - p_n).abs() < 4.0 * se,
                 "step {n}: bound fraction {frac} vs π(1 − rⁿ) = {p_n}: |dev| {} > 4σ = {} (σ = √(p(1−p)/N), \
-                 physics.md §7.3)",
+                 docs/model.md §7.3)",
                 (frac - p_n).abs(),
                 4.0 * se
             );
@@ -120,7 +120,7 @@ fn two_state_chain_relaxes_as_geometric_and_reaches_pf_over_pf_plus_pr() {
     eprintln!("stationary: measured {mean:.5}, P_f/(P_f+P_r) = {pi:.5}, σ = {se:.5}");
     assert!(
         (mean - pi).abs() < 4.0 * se,
-        "stationary bound fraction {mean} vs P_f/(P_f + P_r) = {pi}: |dev| {} > 4σ = {} (physics.md §7.3)",
+        "stationary bound fraction {mean} vs P_f/(P_f + P_r) = {pi}: |dev| {} > 4σ = {} (docs/model.md §7.3)",
         (mean - pi).abs(),
         4.0 * se
     );

@@ -1,4 +1,4 @@
-//! Bond forces: F = −σ(y − λ) n per bond (physics.md §6.4, seed eq. 13), split to the element's vertices,
+//! Bond forces: F = −σ(y − λ) n per bond (docs/model.md §6.4, study eq. 13), split to the element's vertices,
 //! accumulated into the caller's buffer.
 
 use adhesion_kinetics::{
@@ -34,7 +34,7 @@ fn stretched_bond_pulls_toward_the_wall_and_compressed_bond_pushes_away() {
         assert_eq!(
             f[0],
             Vec2::new(0.0, 0.5 * expected),
-            "vertex 0 gets ½ (physics.md §6.4)"
+            "vertex 0 gets ½ (docs/model.md §6.4)"
         );
         assert_eq!(f[1], Vec2::new(0.0, 0.5 * expected), "vertex 1 gets ½");
         assert_eq!(f[2], Vec2::zeros());

@@ -1,4 +1,4 @@
-//! Bond lifetimes under load, without rebinding (physics.md §7.3): a single bond under constant force
+//! Bond lifetimes under load, without rebinding (docs/model.md §7.3): a single bond under constant force
 //! (mean and distribution), N bonds sharing a constant load (Bell), and catch versus slip behaviour (Dembo).
 
 mod common;
@@ -85,7 +85,7 @@ fn single_bond_under_constant_force_has_exponential_lifetime_with_mean_dt_over_p
     let n = 100_000;
     let life = lifetimes_in_updates(law, spring, n, gap, 2026);
     let dt = 1.0;
-    let k_r = k_r0 * f64::exp((sigma - sigma_ts) * dy * dy / (2.0 * k_bt)); // physics.md §7.1
+    let k_r = k_r0 * f64::exp((sigma - sigma_ts) * dy * dy / (2.0 * k_bt)); // docs/model.md §7.1
     let p_r = 1.0 - f64::exp(-k_r * dt);
     let expected = dt / p_r;
     let x: Vec<f64> = life.iter().map(|&l| l as f64 * dt).collect();
@@ -99,13 +99,13 @@ fn single_bond_under_constant_force_has_exponential_lifetime_with_mean_dt_over_p
     assert!(
         rel < 0.01 && rel < 4.0 * rel_se,
         "mean lifetime {mean} vs Δt/P_r = {expected}: rel {rel} above 1% or 4σ = {} (σ = {rel_se}, n = {n}, \
-         physics.md §7.3)",
+         docs/model.md §7.3)",
         4.0 * rel_se
     );
     let approx = 1.0 / k_r + dt / 2.0;
     assert!(
         (expected / approx - 1.0).abs() < 1e-3,
-        "Δt/P_r = {expected} vs 1/k_r + Δt/2 = {approx} (physics.md §7.3)"
+        "Δt/P_r = {expected} vs 1/k_r + Δt/2 = {approx} (docs/model.md §7.3)"
     );
     // KS against S(t) = exp(−k_r t); 0.1 % critical value of the Kolmogorov distribution, 1.949/√n
     // (conservative for a distribution evaluated at its atoms).
@@ -150,7 +150,7 @@ fn bell_cluster_sharing_a_constant_load_lives_sum_of_one_over_i_k_r() {
     let (k_r0, gamma, k_bt, force) = (0.004, 1.0, 1.0, 2.0); // γF/k_BT = 2 for one bond
     let spring = BondSpring::with_half_rest_length(0.1, 25.0).unwrap();
     let law = Bell::new(0.0, k_r0, gamma, k_bt).unwrap();
-    let k_r = |f: f64| k_r0 * f64::exp(gamma * f / k_bt); // Bell 1978, physics.md §7.1
+    let k_r = |f: f64| k_r0 * f64::exp(gamma * f / k_bt); // Bell 1978, docs/model.md §7.1
     let dt = 1.0;
     let total = n_bonds * n_clusters;
     let mut pop = BondPopulation::new(
@@ -215,7 +215,7 @@ fn bell_cluster_sharing_a_constant_load_lives_sum_of_one_over_i_k_r() {
         "cluster lifetime {mean} vs discrete-time exact {discrete}: |dev| > 4σ = {}",
         4.0 * se
     );
-    // Against the continuous-time formula (Erdmann & Schwarz 2004; physics.md §7.3): sampling error plus the
+    // Against the continuous-time formula (Erdmann & Schwarz 2004; docs/model.md §7.3): sampling error plus the
     // time-step bias, at most N·Δt/2 (each stage lasts Δt/P ≈ 1/k + Δt/2).
     let bias = n_bonds as f64 * dt / 2.0;
     assert!(

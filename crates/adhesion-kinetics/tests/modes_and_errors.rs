@@ -111,7 +111,7 @@ fn events_carry_times_and_lifetimes_and_fractions_are_normalised() {
     assert_eq!(
         pop.bound_fraction(60).unwrap(),
         1.0,
-        "N_L/N_L,0 = 1 at start (physics.md §1.3 item 6)"
+        "N_L/N_L,0 = 1 at start (docs/model.md §1.3 item 6)"
     );
     assert!(pop.bound_fraction(0).is_err());
     let mut log = EventLog::new();

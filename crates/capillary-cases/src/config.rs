@@ -2,8 +2,8 @@
 //!
 //! Configs are TOML. Physical quantities are `phys_*` fields in SI with the unit in their doc; dimensionless
 //! groups (capillary number, σ̃, ratios) are unprefixed. Unknown keys are rejected (`deny_unknown_fields`), every
-//! section has the seed's defaults (physics.md §1.1) where the seed states a value and a documented
-//! `[assumption]` where it does not (physics.md §10). [`SceneConfig::validate`] checks ranges and geometry and
+//! section has the study's defaults (docs/model.md §1.1) where the study states a value and a documented
+//! `[assumption]` where it does not (docs/model.md §10). [`SceneConfig::validate`] checks ranges and geometry and
 //! names the offending field, its value and the accepted range.
 //!
 //! Coordinates: the channel spans `0 ≤ x ≤ L = length_ratio·H`, `0 ≤ y ≤ H`; the lower (south) wall is `y = 0`,
@@ -26,9 +26,9 @@ use serde::{Deserialize, Serialize};
 pub enum SceneKind {
     /// Plain Poiseuille channel, no bodies (no IBM).
     ChannelPoiseuille,
-    /// One cell in the channel, no particle (the seed's "Cell Alone" baseline).
+    /// One cell in the channel, no particle (the study's "Cell Alone" baseline).
     CellAlone,
-    /// One particle on the lower wall, no cell (the seed's "Particle Alone" baseline).
+    /// One particle on the lower wall, no cell (the study's "Particle Alone" baseline).
     ParticleAlone,
     /// A cell released upstream of a particle on the lower wall.
     CellOverParticle,
@@ -52,19 +52,19 @@ impl SceneKind {
     }
 }
 
-/// Channel and fluid (physics.md §1.1) \[seed\].
+/// Channel and fluid (docs/model.md §1.1) \[study\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ChannelConfig {
-    /// Channel width `H` \[m\]; seed 7.5·10⁻⁶.
+    /// Channel width `H` \[m\]; study: 7.5·10⁻⁶.
     pub phys_height: f64,
-    /// Channel length over width `L/H` \[–\]; seed 10.
+    /// Channel length over width `L/H` \[–\]; study: 10.
     pub length_ratio: f64,
-    /// Kinematic viscosity `ν` \[m²/s\]; seed 1.2·10⁻⁶.
+    /// Kinematic viscosity `ν` \[m²/s\]; study: 1.2·10⁻⁶.
     pub phys_nu: f64,
-    /// Fluid density `ρ` \[kg/m³\]; seed 10³.
+    /// Fluid density `ρ` \[kg/m³\]; study: 10³.
     pub phys_rho: f64,
-    /// Centre-line velocity of the parabolic inlet profile `u_max` \[m/s\]; seed 1.6·10⁻³.
+    /// Centre-line velocity of the parabolic inlet profile `u_max` \[m/s\]; study: 1.6·10⁻³.
     pub phys_u_max: f64,
 }
 
@@ -96,20 +96,20 @@ impl ChannelConfig {
     }
 }
 
-/// Lattice resolution and relaxation (physics.md §2, the missing Table 1) \[assumption\].
+/// Lattice resolution and relaxation (docs/model.md §2, the missing Table 1) \[assumption\].
 ///
-/// Give either `tau` alone (simulated Re = physical Re = 10⁻²: millions of steps, physics.md §2.1), or
+/// Give either `tau` alone (simulated Re = physical Re = 10⁻²: millions of steps, docs/model.md §2.1), or
 /// `simulated_re` together with exactly one of `tau` or `u_max_lattice`. The conversion keeps `Ca`, the bond
 /// stiffness relative to the viscous scale and rates × `H/u_max` fixed (see [`lbm_core::units`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LatticeConfig {
     /// Lattice spacings across the channel `N_H = H/Δx` \[–\]; accepted 8–1000. Default 30 \[assumption:
-    /// affordable on 2 cores; the study's N_L,0 = 60 suggests N_H ≈ 225–450, physics.md §2.2\].
+    /// affordable on 2 cores; the study's N_L,0 = 60 suggests N_H ≈ 225–450, docs/model.md §2.2\].
     pub n_h: usize,
     /// BGK relaxation time `τ` \[lattice steps\], > 0.5. Default 1.0.
     pub tau: Option<f64>,
-    /// Simulated Reynolds number `u_max H/ν_sim` \[–\]. Default 0.1 \[assumption: 10× the seed's 10⁻² to make the
+    /// Simulated Reynolds number `u_max H/ν_sim` \[–\]. Default 0.1 \[assumption: 10× the study's 10⁻² to make the
     /// run affordable; inertia stays negligible for Re ≪ 1\]. `None` runs at the physical Re.
     pub simulated_re: Option<f64>,
     /// Lattice centre-line velocity `u_max,lu` \[Δx/Δt\] (alternative to `tau` when `simulated_re` is given).
@@ -155,7 +155,7 @@ impl LatticeConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RunConfig {
-    /// End time in advective units `t u_max/H` \[–\]; default 5 (the seed's figures).
+    /// End time in advective units `t u_max/H` \[–\]; default 5 (the study's figures).
     pub t_end: f64,
     /// Sampling interval of the time series in `t u_max/H` \[–\]; default 0.02.
     pub sample_every: f64,
@@ -179,13 +179,13 @@ impl Default for RunConfig {
     }
 }
 
-/// Cell shape (physics.md §1.1, §8).
+/// Cell shape (docs/model.md §1.1, §8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CellShape {
     /// Circle of diameter `phys_diameter`.
     Circular,
-    /// Evans–Fung biconcave contour with half-width `phys_diameter/2` (physics.md §8.1).
+    /// Evans–Fung biconcave contour with half-width `phys_diameter/2` (docs/model.md §8.1).
     Biconcave,
     /// Circular cell pre-relaxed in the same flow (a bullet), cached.
     Bullet,
@@ -227,7 +227,7 @@ impl CellShape {
     /// with B = 0.01 k_s Δx² all of those cells run. Its cost: the biconcave cell over a fixed h/b = 1 particle
     /// has δp max 0.00190 without and 0.00201 with it (exponential kernel).
     ///
-    /// History: with the exponential MLS weight (physics.md §5.2's reading) circular and bullet cells also needed
+    /// History: with the exponential MLS weight (docs/model.md §5.2's reading) circular and bullet cells also needed
     /// B = 0.005 k_s Δx², because the kernel's drift folded them where squeezed over an h/b ≥ 0.5 particle (circular
     /// over rigid h/b 0.5 at t·u_max/H = 2.20). With the cubic spline ([`KernelKind`]) they run bending-free
     /// (`tests/squeezed_cell.rs`), so they keep the study's value. The physical modulus of the regularisation falls
@@ -242,7 +242,7 @@ impl CellShape {
     }
 }
 
-/// Deformable cell (physics.md §1.1, §6.1–6.2).
+/// Deformable cell (docs/model.md §1.1, §6.1–6.2).
 ///
 /// Deserialised through a private mirror so that an absent `marker_spacing`, `bending_ratio` or `bending_law` takes
 /// the shape's default ([`CellShape::default_marker_spacing`], [`CellShape::default_bending`]);
@@ -253,27 +253,27 @@ impl CellShape {
 pub struct CellConfig {
     /// Shape; default circular.
     pub shape: CellShape,
-    /// Diameter (biconcave: full width) \[m\]; seed 7·10⁻⁶.
+    /// Diameter (biconcave: full width) \[m\]; study: 7·10⁻⁶.
     pub phys_diameter: f64,
-    /// Initial centroid `(x, y)` \[m\]; seed (5.0, 3.75)·10⁻⁶.
+    /// Initial centroid `(x, y)` \[m\]; study: (5.0, 3.75)·10⁻⁶.
     pub phys_center: [f64; 2],
-    /// Capillary number `Ca = ρ ν u_max / k_s` \[–\]; seed 10⁻³, accepted (0, 1].
+    /// Capillary number `Ca = ρ ν u_max / k_s` \[–\]; study: 10⁻³, accepted (0, 1].
     pub ca: f64,
-    /// Bending stiffness of the law `bending_law` (physics.md §6.1) \[–\]: exact law, the continuum modulus
+    /// Bending stiffness of the law `bending_law` (docs/model.md §6.1) \[–\]: exact law, the continuum modulus
     /// `B/(k_s Δx²)` (vertex constant `B/ℓ₀`, so it converges under marker refinement); study's law, the vertex
-    /// force constant `k_b/(k_s Δx)` ([`crate::scene::bending_constant`]); seed 0 (no bending). Default
+    /// force constant `k_b/(k_s Δx)` ([`crate::scene::bending_constant`]); study: 0 (no bending). Default
     /// ([`CellShape::default_bending`]): 0 for circular and bullet cells (the study's), exact 0.01 for biconcave
     /// and parachute cells (a regularisation \[assumption\]). Note: this ratio is per lattice spacing, so the
     /// physical modulus falls as Δx² when `n_h` grows.
     pub bending_ratio: f64,
-    /// Bending law of the cell when `bending_ratio > 0` (physics.md §6.1, §10.5); default `exact` (`seed` is the
+    /// Bending law of the cell when `bending_ratio > 0` (docs/model.md §6.1, §10.5); default `exact` (`seed` is the
     /// study's force law, `k_b = bending_ratio·k_s·Δx` a force). `exact` is −∇ of `E = ½ k_b Σ (θ − θ₀)²` about the
     /// stress-free reference turning angles θ₀ (the circle or the biconcave section), `k_b` an energy
     /// (`membrane::ExactBending`). Both laws bend about the reference curvature, not about a straight line.
     pub bending_law: BendingLaw,
-    /// Area-penalty coefficient `k_a` \[–\] (physics.md §6.1); seed 1.
+    /// Area-penalty coefficient `k_a` \[–\] (docs/model.md §6.1); study: 1.
     pub area_penalty: f64,
-    /// Body over fluid density \[–\]; seed 1 (neutrally buoyant).
+    /// Body over fluid density \[–\]; study: 1 (neutrally buoyant).
     pub density_ratio: f64,
     /// Target element length over `Δx` \[–\]; accepted 0.25–1.75. Default by shape
     /// ([`CellShape::default_marker_spacing`]): 0.5 for circular/bullet cells \[assumption: at 1Δx the circular
@@ -364,7 +364,7 @@ impl Default for CellConfig {
     }
 }
 
-/// Particle outline (physics.md §1.1).
+/// Particle outline (docs/model.md §1.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ParticleShape {
@@ -374,7 +374,7 @@ pub enum ParticleShape {
     Circle,
 }
 
-/// How the particle moves (physics.md §6.3, §7.2).
+/// How the particle moves (docs/model.md §6.3, §7.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ParticleMechanics {
@@ -386,7 +386,7 @@ pub enum ParticleMechanics {
     Soft,
 }
 
-/// Bending law of a soft particle (physics.md §6.1, §10.5).
+/// Bending law of a soft particle (docs/model.md §6.1, §10.5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BendingLaw {
@@ -397,7 +397,7 @@ pub enum BendingLaw {
     Exact,
 }
 
-/// Drug-carrier particle on the lower wall (physics.md §1.1).
+/// Drug-carrier particle on the lower wall (docs/model.md §1.1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ParticleConfig {
@@ -405,28 +405,28 @@ pub struct ParticleConfig {
     pub shape: ParticleShape,
     /// Mechanics; default soft.
     pub mechanics: ParticleMechanics,
-    /// Base length `b` \[m\]; seed 2·10⁻⁶.
+    /// Base length `b` \[m\]; study: 2·10⁻⁶.
     pub phys_base: f64,
-    /// Aspect ratio `h/b` \[–\]; seed 0.25, 0.5, 0.75, 1; accepted (0, 2].
+    /// Aspect ratio `h/b` \[–\]; study: 0.25, 0.5, 0.75, 1; accepted (0, 2].
     pub aspect_ratio: f64,
-    /// Centroid abscissa `x_P0` \[m\]; seed 12.5·10⁻⁶.
+    /// Centroid abscissa `x_P0` \[m\]; study: 12.5·10⁻⁶.
     pub phys_x: f64,
-    /// Gap between wall and particle bottom `y_P0` \[m\]; seed 12.5·10⁻⁹ \[assumption: a gap, §1.3.6\].
+    /// Gap between wall and particle bottom `y_P0` \[m\]; study: 12.5·10⁻⁹ \[assumption: a gap, §1.3.6\].
     pub phys_gap: f64,
-    /// Particle over fluid density \[–\]; seed 1.1.
+    /// Particle over fluid density \[–\]; study: 1.1.
     pub density_ratio: f64,
-    /// Capillary number of a soft particle \[–\]; seed 10⁻³ (ignored unless `mechanics = "soft"`).
+    /// Capillary number of a soft particle \[–\]; study: 10⁻³ (ignored unless `mechanics = "soft"`).
     pub ca: f64,
     /// Bending stiffness of a soft particle relative to its size, `B/(k_s b²)` with `b = phys_base` (for circles
     /// too) \[–\]; default 1/128 = 0.0078125, accepted [0, 1]. A physical group: the bending modulus
     /// `B = bending_size_ratio · k_s · b²` \[J per unit depth\] does not change with `lattice.n_h` or the marker
     /// spacing (exact law: vertex constant `B/ℓ₀`; study's law: `k_b = B/Δx`, a force). The default is
-    /// `B = 0.5 k_s Δx²` at N_H = 30 (b = 8Δx), the value measured there \[assumption, physics.md §10.5: the study
+    /// `B = 0.5 k_s Δx²` at N_H = 30 (b = 8Δx), the value measured there \[assumption, docs/model.md §10.5: the study
     /// does not give it. Measured at N_H = 30 with the exact law, in units of `k_s Δx²`: a rectangle with only
     /// stretching and area penalty has zero-energy shape modes and shears with the flow (its downstream corner
     /// moves with the fluid, folding by t·u_max/H ≈ 0.4), 0.1 folds by 0.45; 1 holds the shape but the detached,
     /// tilting particle of the default scene diverges at t·u_max/H ≈ 4–4.5; 0.5 runs that scene to t·u_max/H = 5
-    /// (crate README)\]. The sixth session replaced the former `bending_ratio = B/(k_s Δx²)`, whose physical
+    /// (crate README)\]. It replaced the former `bending_ratio = B/(k_s Δx²)`, whose physical
     /// modulus fell as Δx² under refinement, leaving a hollow rectangle without shear stiffness in the limit.
     pub bending_size_ratio: f64,
     /// Bending law of a soft particle; default `exact` (−∇ of ½k_b(θ − θ₀)², energy-consistent); `seed` is the
@@ -502,7 +502,7 @@ impl ParticleConfig {
     }
 }
 
-/// Bond geometry (`adhesion.bond_geometry`, physics.md §6.4); see [`AdhesionConfig::bond_geometry`].
+/// Bond geometry (`adhesion.bond_geometry`, docs/model.md §6.4); see [`AdhesionConfig::bond_geometry`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BondGeometryKind {
@@ -513,7 +513,7 @@ pub enum BondGeometryKind {
     WallNormal,
 }
 
-/// Bond-rate law (physics.md §7.1).
+/// Bond-rate law (docs/model.md §7.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RateLawKind {
@@ -523,24 +523,24 @@ pub enum RateLawKind {
     Bell,
 }
 
-/// Wall–particle bonds (physics.md §6.4, §7).
+/// Wall–particle bonds (docs/model.md §6.4, §7).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct AdhesionConfig {
-    /// Fraction of particle base elements carrying a ligand `ρ_L` \[–\]; seed 0.5, accepted (0, 1].
+    /// Fraction of particle base elements carrying a ligand `ρ_L` \[–\]; study: 0.5, accepted (0, 1].
     pub ligand_density: f64,
     /// Reference bond count `N_L,0` \[–\]; `N_L` is reported as bonds/N_L,0. Default: the initial bond count at
-    /// this resolution (the seed's 60 is its initial count at its unknown resolution, physics.md §2.2).
+    /// this resolution (the study's 60 is its initial count at its unknown resolution, docs/model.md §2.2).
     pub n_bonds_ref: Option<f64>,
-    /// Bond stiffness `σ̃ = σ H/(ρ ν²)` \[–\] (physical ν); seed 1 ⇔ 1.92·10⁻⁴ N/m.
+    /// Bond stiffness `σ̃ = σ H/(ρ ν²)` \[–\] (physical ν); study: 1 ⇔ 1.92·10⁻⁴ N/m.
     pub sigma_tilde: f64,
-    /// Bonds form only for gaps below `y_cr` \[m\]; seed 25·10⁻⁹.
+    /// Bonds form only for gaps below `y_cr` \[m\]; study: 25·10⁻⁹.
     pub phys_y_cr: f64,
-    /// Bond rest length `λ = y_cr,eq` \[m\]; seed 12.5·10⁻⁹.
+    /// Bond rest length `λ = y_cr,eq` \[m\]; study: 12.5·10⁻⁹.
     pub phys_rest_length: f64,
-    /// Affinity `k_f0/k_r0` \[–\]; seed 8.5·10³.
+    /// Affinity `k_f0/k_r0` \[–\]; study: 8.5·10³.
     pub kf_over_kr0: f64,
-    /// Unstressed rupture rate `k_r0` \[1/s\]; default 10 \[assumption, physics.md §10.1: absolute value unknown\].
+    /// Unstressed rupture rate `k_r0` \[1/s\]; default 10 \[assumption, docs/model.md §10.1: absolute value unknown\].
     pub phys_k_r0: f64,
     /// Transition-state stiffness over bond stiffness `σ_ts/σ` \[–\]; default 0.5 (slip bond) \[assumption\].
     pub sigma_ts_ratio: f64,
@@ -551,7 +551,7 @@ pub struct AdhesionConfig {
     /// Bell reactive compliance `γ` \[m\]; default 0.5·10⁻⁹ \[assumption\] (Bell only).
     pub phys_gamma: f64,
     /// Bond geometry: `wall_normal` (default) or `anchored`. `wall_normal` is the study's eq. 13 read literally
-    /// (physics.md §6.4): length = the ligand's gap to the wall, force along the wall normal, so a bonded particle
+    /// (docs/model.md §6.4): length = the ligand's gap to the wall, force along the wall normal, so a bonded particle
     /// slides along the wall without stretching its bonds (measured: the rigid adhering particle slides 0.34 H by
     /// t·u_max/H = 5 with all bonds intact). `anchored` ties each bond to the receptor under the ligand at formation
     /// (Hammer & Apte 1992 adhesive dynamics): length `|x_l − x_r|`, force along the bond, so sliding stretches
@@ -580,9 +580,9 @@ impl Default for AdhesionConfig {
     }
 }
 
-/// Transfer kernel of the immersed boundary (`ibm.kernel`), physics.md §5.2–5.5: an accuracy/cost knob.
+/// Transfer kernel of the immersed boundary (`ibm.kernel`), docs/model.md §5.2–5.5: an accuracy/cost knob.
 ///
-/// Default `mls_cubic_spline` \[assumption, measured\]. physics.md §5.2 reads the study's MLS weight as the
+/// Default `mls_cubic_spline` \[assumption, measured\]. docs/model.md §5.2 reads the study's MLS weight as the
 /// exponential `exp[−(r/0.3)²]` of the de Tullio group's code (its `part.in`); the same code's `mls_mod` defaults
 /// to the cubic spline. The exponential weight is nearly nearest-node interpolation and is not translation
 /// invariant: a marker's self-coupling `Σφ_k²` varies by a factor 3.8 across a grid cell, against 1.95 for the
@@ -596,7 +596,7 @@ impl Default for AdhesionConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum KernelKind {
-    /// MLS, linear basis, exponential weight exp[−(r/0.3)²], support 1.5Δx (physics.md §5.2's reading of the
+    /// MLS, linear basis, exponential weight exp[−(r/0.3)²], support 1.5Δx (docs/model.md §5.2's reading of the
     /// study's; the default until the drift above was measured).
     MlsExponential,
     /// MLS, linear basis, cubic-spline weight, support 1.6Δx (default).
@@ -628,7 +628,7 @@ impl KernelKind {
     }
 }
 
-/// How the hydrodynamic load on a rigid particle is measured (`ibm.load_method`), physics.md §5.6.
+/// How the hydrodynamic load on a rigid particle is measured (`ibm.load_method`), docs/model.md §5.6.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LoadMethod {
@@ -647,7 +647,7 @@ pub enum LoadMethod {
 /// Phys. 209:448) reports the explicit limit ≈ 1.2 with that term included.
 pub const MIN_DENSITY_RATIO_REACTION: f64 = 4.0;
 
-/// Spreading coefficient of the immersed boundary (`ibm.spreading`), physics.md §5.5.
+/// Spreading coefficient of the immersed boundary (`ibm.spreading`), docs/model.md §5.5.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SpreadingKind {
@@ -658,7 +658,7 @@ pub enum SpreadingKind {
     Epsilon,
 }
 
-/// Immersed-boundary options (physics.md §5, §10.3–10.4).
+/// Immersed-boundary options (docs/model.md §5, §10.3–10.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct IbmConfig {
@@ -671,22 +671,22 @@ pub struct IbmConfig {
     pub spreading: SpreadingKind,
     /// Hydrodynamic load on rigid particles: `probe` (default) or `reaction`.
     pub load_method: LoadMethod,
-    /// Normal-probe distance for loads over `Δx` \[–\]; seed 1.2.
+    /// Normal-probe distance for loads over `Δx` \[–\]; study: 1.2.
     pub probe_distance: f64,
     /// Membrane coupling: `explicit_force` (default; spread forces, advect vertices) or `seed_direct_forcing`
-    /// (the seed's scheme; diverges in this implementation, see `coupling::membrane`).
+    /// (the study's scheme; diverges in this implementation, see `coupling::membrane`).
     pub membrane_coupling: crate::coupling::membrane::MembraneCoupling,
     /// Structural sub-steps `s` per fluid step, accepted 1–64; default 1 (the study's one update per step).
     /// Explicit coupling: the vertices are advected in `s` sub-steps through the step's frozen fluid field,
     /// `x_{k+1} = x_k + (Δt/s) u(x_k)`, `u` re-interpolated at every sub-position (the elastic forces are still
-    /// spread once per fluid step, so this refines the trajectory, not the stability limit). Seed direct forcing:
+    /// spread once per fluid step, so this refines the trajectory, not the stability limit). The study's direct forcing:
     /// the membrane integrator's sub-steps (`membrane::IntegratorParams::substeps`, raised automatically
     /// if its stability number needs more). Cost: `s` interpolations per vertex per step.
     pub structure_substeps: usize,
     /// Explicit coupling: where the vertex velocity is taken from the fluid. `adjoint` (default): interpolated at
     /// the element midpoints, where the forces are spread, and averaged to the vertices, the transpose of the
     /// force transfer (energy-consistent; the zigzag vertex mode, which the midpoint forces cannot see, is not
-    /// driven); `vertex`: interpolated at the vertices (the default until the eighth session; drives the zigzag
+    /// driven); `vertex`: interpolated at the vertices (the former default; drives the zigzag
     /// mode until a soft particle's chain crosses itself). Same cost. See
     /// [`crate::coupling::membrane::MembraneVelocity`].
     pub membrane_velocity: crate::coupling::membrane::MembraneVelocity,
@@ -707,30 +707,30 @@ impl Default for IbmConfig {
     }
 }
 
-/// Body–body and body–wall repulsion (physics.md §6.1) \[assumption on the cut-off\].
+/// Body–body and body–wall repulsion (docs/model.md §6.1) \[assumption on the cut-off\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ContactConfig {
     /// Repulsion acts below this vertex distance, over `Δx` \[–\]; default 1.5, accepted (0, 5].
     pub repulsion_range: f64,
-    /// Prefactor of `√(Δx/d⁵)` in lattice units \[–\]; seed 10⁻⁴/(8√2).
+    /// Prefactor of `√(Δx/d⁵)` in lattice units \[–\]; study: 10⁻⁴/(8√2).
     pub repulsion_strength: f64,
     /// Particle–wall repulsion acts below this vertex–wall gap \[m\]; default 6.25·10⁻⁹ (half the bond rest
     /// length, so it never acts on a particle at rest) \[assumption: keeps a soft particle's base vertices out of
-    /// the wall; the seed states only bonds between particle and wall\]. 0 disables it.
+    /// the wall; the study states only bonds between particle and wall\]. 0 disables it.
     pub phys_particle_wall_range: f64,
     /// Cut-off of the particle–wall repulsion: `force_shifted` (default), `F(d) − F(d_c)` below `d_c`, continuous
-    /// at the cut-off; or `hard`, the literal law up to `d_c` (the default until the seventh session). The
+    /// at the cut-off; or `hard`, the literal law up to `d_c` (the former default). The
     /// particle–wall cut-off is so short that the hard truncation's jump, `F(d_c) = C (Δx/d_c)^{5/2}`, is
     /// 0.089 lu ≈ 1.9 k_s at N_H = 30 (d_c = 0.025Δx): a kick on every base vertex that grazes the range, which the
     /// explicit coupling turns into vertex jumps of ~30 u_max Δt per step (crate README, "Soft particles").
-    /// The body–body and body–wall contacts of the cell keep the seed's literal law (`hard`; their jump at
+    /// The body–body and body–wall contacts of the cell keep the study's literal law (`hard`; their jump at
     /// `repulsion_range` = 1.5Δx is 3.2·10⁻⁶ lu) \[assumption\].
     pub particle_wall_truncation: membrane::Truncation,
     /// How a free rigid particle meets the lower wall: `constraint` (default) keeps its outline at least
     /// `phys_particle_wall_range` above the wall as a frictionless, inelastic contact
     /// (`rigid_body::RigidBody2::constrain_to_half_space`, applied after each rigid step); `repulsion` applies the
-    /// particle–wall repulsion above instead (the default until the eighth session). `phys_particle_wall_range = 0`
+    /// particle–wall repulsion above instead (the former default). `phys_particle_wall_range = 0`
     /// disables either. Soft particles always use the repulsion. Why: the repulsion's stiffness `5F/(2d)` grows as `d^{-7/2}`; integrated explicitly with the
     /// particle's mass it is unstable once the base is pressed a few nanometres into its range, and a rigid
     /// particle pulled down by anchored bonds (`adhesion.bond_geometry = "anchored"`) oscillates through it into the
@@ -1070,7 +1070,7 @@ impl SceneConfig {
             }
             _ => {}
         }
-        // [adhesion] with a fixed particle is ignored (σ = ∞: no kinetics, physics.md §7.2), so that sweeps can
+        // [adhesion] with a fixed particle is ignored (σ = ∞: no kinetics, docs/model.md §7.2), so that sweeps can
         // vary `particle.mechanics` over a base with bonds; without any particle it is an error.
         if self.adhesion.is_some() && self.particle.is_none() {
             return Err(CasesError::Inconsistent(

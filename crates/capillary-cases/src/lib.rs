@@ -9,8 +9,8 @@
 //!
 //! - Configs ([`config::SceneConfig`]) are TOML in SI: `phys_*` fields carry units in their docs; dimensionless
 //!   groups (Ca, σ̃, ratios) are unprefixed. Unknown keys are rejected.
-//! - The only conversion point is [`lbm_core::units::UnitConverter`] (physics.md §2.1). The simulated Reynolds
-//!   number `lattice.simulated_re` may be raised above the seed's 10⁻² for speed: the capillary number, the bond
+//! - The only conversion point is [`lbm_core::units::UnitConverter`] (docs/model.md §2.1). The simulated Reynolds
+//!   number `lattice.simulated_re` may be raised above the study's 10⁻² for speed: the capillary number, the bond
 //!   stiffness relative to the viscous scale `σ/(μ u_max)` and the kinetic rates times `H/u_max` stay fixed.
 //! - Time is reported as `t u_max/H`; lengths in observables as multiples of `H`.
 //! - Geometry: channel `0 ≤ x ≤ L`, `0 ≤ y ≤ H`, inlet at `x = 0`, the particle on the lower wall `y = 0`.

@@ -1,8 +1,8 @@
-//! Observables of the study (physics.md §1.1): the relative perimeter change `δp = (P − P₀)/P₀` of the cell, the
+//! Observables of the study (docs/model.md §1.1): the relative perimeter change `δp = (P − P₀)/P₀` of the cell, the
 //! cell–particle centroid distance `r`, the bond fraction `N_L/N_L,0`; their time series against `t u_max/H`, and
 //! the summary numbers (δp max, detachment time, final `N_L`).
 //!
-//! Polygon formulas for a closed counter-clockwise chain `x_0 … x_{n−1}` (physics.md §1.3.2, the seed's missing ½):
+//! Polygon formulas for a closed counter-clockwise chain `x_0 … x_{n−1}` (docs/model.md §1.3.2, the study's missing ½):
 //! `A = ½ Σ (x_i y_{i+1} − x_{i+1} y_i)`, `P = Σ |x_{i+1} − x_i|`,
 //! centroid `C = 1/(6A) Σ (x_i + x_{i+1}) (x_i y_{i+1} − x_{i+1} y_i)` (y alike).
 
@@ -100,7 +100,7 @@ pub struct Summary {
     pub t_delta_p_max: Option<f64>,
     /// Final `δp`.
     pub delta_p_final: Option<f64>,
-    /// Initial centroid distance `r₀/H` (physics.md §1.3.1).
+    /// Initial centroid distance `r₀/H` (docs/model.md §1.3.1).
     pub r0_over_h: Option<f64>,
     /// Minimum centroid distance `r/H`.
     pub r_min_over_h: Option<f64>,

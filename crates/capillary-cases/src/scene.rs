@@ -24,7 +24,7 @@ use membrane::{
 };
 use rigid_body::{BodyKind, RigidBody2, Shape2};
 
-/// Reference pressure `p_ref = c_s² ρ₀ = 1/3` \[lu\] (physics.md §2.1 \[assumption\]: the outlet pressure).
+/// Reference pressure `p_ref = c_s² ρ₀ = 1/3` \[lu\] (docs/model.md §2.1 \[assumption\]: the outlet pressure).
 pub const P_REF: f64 = 1.0 / 3.0;
 
 /// Largest number of membrane sub-steps accepted by the automatic sub-stepping.
@@ -161,7 +161,7 @@ impl Scene {
             .add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))
             .map_err(|e| phys("fluid", e))?;
         // start from the developed Poiseuille flow: u = 4u_max y(H − y)/H², ρ from the linear pressure drop
-        // dp/dx = −8μu_max/H² (physics.md §1.2), ρ = 1 at the outlet
+        // dp/dx = −8μu_max/H² (docs/model.md §1.2), ρ = 1 at the outlet
         let h = (ny - 1) as f64;
         let l = (nx - 1) as f64;
         let nu = units.nu();
@@ -474,16 +474,16 @@ impl Scene {
         }
     }
 
-    /// One coupled step. **This order is the contract** (style.md §4); `tests/step_order.rs` pins it.
+    /// One coupled step. **This order is the contract**; `tests/step_order.rs` pins it.
     ///
     /// 1. `forces` — Lagrangian forces on the bodies from the current fluid fields: normal-probe hydrodynamic
-    ///    loads on rigid particles (physics.md §5.6), contact repulsion (cell–particle, cell–walls, soft
+    ///    loads on rigid particles (docs/model.md §5.6), contact repulsion (cell–particle, cell–walls, soft
     ///    particle–wall; rigid particle–wall only with `contact.rigid_particle_wall = "repulsion"`), bond forces
     ///    (§6.4). Explicit coupling (default): membrane internal + external vertex forces become marker force
     ///    densities `½(F_l + F_{l+1})/ds_l` at the element midpoints.
     /// 2. `advance` — explicit coupling: membrane vertices move with the adjoint velocity
     ///    `½(u(X_{v−1}) + u(X_v))` of the markers (`ibm.membrane_velocity`; `structure_substeps` sub-steps);
-    ///    seed coupling: the fluid velocity at the vertices plus ½F/m (§6.2). Rigid bodies integrate (§6.3), then
+    ///    the study's coupling: the fluid velocity at the vertices plus ½F/m (§6.2). Rigid bodies integrate (§6.3), then
     ///    a free rigid particle is held above the wall by the non-penetration constraint (default). Rigid bodies'
     ///    new velocities become the desired marker velocities `U^d`.
     /// 3. `clear_force` — the Eulerian body-force field is cleared, once (no other drive: the flow is driven by
@@ -767,7 +767,7 @@ impl Scene {
         let pc = self.particle.as_ref().map(|p| centroid(p.vertices()));
         let n_l = match (&self.adhesion, &self.particle) {
             (Some(a), _) => Some(a.bond_fraction()),
-            (None, Some(_)) => Some(1.0), // fixed particle: N_L ≡ 1 (physics.md §7.2)
+            (None, Some(_)) => Some(1.0), // fixed particle: N_L ≡ 1 (docs/model.md §7.2)
             _ => None,
         };
         Sample {
@@ -925,7 +925,7 @@ pub struct SceneState {
     pub bonds: Option<adhesion_kinetics::PopulationState>,
 }
 
-/// The vertex bending constant of a membrane \[lu\] from its configured ratio (physics.md §6.1):
+/// The vertex bending constant of a membrane \[lu\] from its configured ratio (docs/model.md §6.1):
 ///
 /// - study's law (a force): `k_b = ratio · k_s · Δx`;
 /// - exact law (an energy, `E = ½ k_b Σ (θ − θ₀)²`): the ratio fixes the continuum bending modulus

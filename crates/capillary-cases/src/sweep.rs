@@ -19,7 +19,7 @@ use crate::scenes;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// The study's matrix (physics.md §1.1): cells × thickness × particle mechanics, the Cell-Alone and
+/// The study's matrix (docs/model.md §1.1): cells × thickness × particle mechanics, the Cell-Alone and
 /// Particle-Alone baselines and circular particles of the same blockage.
 pub const STUDY_SWEEP_TOML: &str = include_str!("../scenes/study_sweep.toml");
 
@@ -191,7 +191,7 @@ mod tests {
         assert_eq!(
             cases.len(),
             48 + 4 + 8 + 8,
-            "study matrix size (physics.md §1.1)"
+            "study matrix size (docs/model.md §1.1)"
         );
         let parachute_fixed = cases
             .iter()

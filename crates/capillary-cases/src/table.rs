@@ -3,9 +3,9 @@
 //!
 //! Printed at the start of every run and saved beside its output as `parameters.md` and `parameters.csv`.
 //!
-//! Stiffness reading (physics.md §6.1, §10.1) \[assumption\]: the seed's `k_s = ρνu_max/Ca` is a membrane
+//! Stiffness reading (docs/model.md §6.1, §10.1) \[assumption\]: the study's `k_s = ρνu_max/Ca` is a membrane
 //! modulus (force per length); an element of rest length `ℓ₀` is a spring of constant `k_s Δx/ℓ₀`, equal to the
-//! seed's `k_s` when elements are one lattice spacing long. This keeps the membrane response independent of the
+//! study's `k_s` when elements are one lattice spacing long. This keeps the membrane response independent of the
 //! marker spacing.
 
 use crate::config::{
@@ -16,9 +16,9 @@ use crate::error::CasesError;
 use lbm_core::units::UnitConverter;
 use std::fmt::Write as _;
 
-/// Area of the Evans–Fung biconcave contour over `R²`, `R` the half-width (physics.md §8.2) \[derived\].
+/// Area of the Evans–Fung biconcave contour over `R²`, `R` the half-width (docs/model.md §8.2) \[derived\].
 pub const BICONCAVE_AREA_OVER_R2: f64 = 0.891_231;
-/// Perimeter of the Evans–Fung biconcave contour over `R` (physics.md §8.2) \[derived\].
+/// Perimeter of the Evans–Fung biconcave contour over `R` (docs/model.md §8.2) \[derived\].
 pub const BICONCAVE_PERIMETER_OVER_R: f64 = 4.928_845;
 
 /// One row of the parameter table.
@@ -26,7 +26,7 @@ pub const BICONCAVE_PERIMETER_OVER_R: f64 = 4.928_845;
 pub struct ParamRow {
     /// Parameter name.
     pub name: String,
-    /// Symbol as in physics.md.
+    /// Symbol as in docs/model.md.
     pub symbol: &'static str,
     /// Value in SI (None if dimensionless only).
     pub si: Option<f64>,
@@ -36,7 +36,7 @@ pub struct ParamRow {
     pub lattice: Option<f64>,
     /// Dimensionless group: name and value.
     pub group: Option<(&'static str, f64)>,
-    /// Provenance tag: `seed`, `derived`, `assumption` or `config`.
+    /// Provenance tag: `study`, `derived`, `assumption` or `config`.
     pub source: &'static str,
 }
 
@@ -129,7 +129,7 @@ pub fn particle_estimate(cfg: &SceneConfig, conv: &UnitConverter) -> Option<Body
 
 /// Number of ligand-bearing base elements: `round(ρ_L × base elements)` (rectangle: elements on the base edge;
 /// circle: elements within `y_cr` of the wall at rest are counted the same way, i.e. the lower 1/4 of the outline)
-/// \[assumption, physics.md §2.2\].
+/// \[assumption, docs/model.md §2.2\].
 pub fn ligand_count(cfg: &SceneConfig, conv: &UnitConverter) -> usize {
     let (Some(p), Some(est)) = (cfg.particle.as_ref(), particle_estimate(cfg, conv)) else {
         return 0;
@@ -304,7 +304,7 @@ pub fn stability_numbers(
             field: "cell.ca",
             value: k_edge / est.vertex_mass(c.density_ratio),
             limit: MEMBRANE_STABILITY_LIMIT,
-            reason: "membrane crate's S of the seed coupling (spring bound; sub-stepped); not used by the default explicit coupling",
+            reason: "membrane crate's S of the study's coupling (spring bound; sub-stepped); not used by the default explicit coupling",
             remedy: "lower lattice.simulated_re (or u_max_lattice), raise cell.ca, or coarsen cell.marker_spacing",
             enforced: false,
         });
@@ -318,7 +318,7 @@ pub fn stability_numbers(
                 field: "particle.ca",
                 value: ks / est.ds / m_v,
                 limit: MEMBRANE_STABILITY_LIMIT,
-                reason: "membrane crate's S of the seed coupling (spring bound; sub-stepped); not used by the default explicit coupling",
+                reason: "membrane crate's S of the study's coupling (spring bound; sub-stepped); not used by the default explicit coupling",
                 remedy: "lower lattice.simulated_re, raise particle.ca, or raise lattice.n_h",
                 enforced: false,
             });
@@ -458,7 +458,7 @@ impl ParameterTable {
                 "m",
                 Some(conv.n_h() as f64),
                 None,
-                "seed",
+                "study",
             ),
             row(
                 "channel length",
@@ -467,7 +467,7 @@ impl ParameterTable {
                 "m",
                 Some(conv.length_to_lattice(ch.phys_length())),
                 Some(("L/H", ch.length_ratio)),
-                "seed",
+                "study",
             ),
             row(
                 "lattice spacing",
@@ -503,7 +503,7 @@ impl ParameterTable {
                 "",
                 None,
                 None,
-                "seed (bgk) / option",
+                "study (bgk) / option",
             ),
             row(
                 "fluid density",
@@ -512,7 +512,7 @@ impl ParameterTable {
                 "kg/m³",
                 Some(1.0),
                 None,
-                "seed",
+                "study",
             ),
             row(
                 "kinematic viscosity (physical)",
@@ -521,7 +521,7 @@ impl ParameterTable {
                 "m²/s",
                 None,
                 Some(("Re = u_max H/ν", conv.physical_reynolds())),
-                "seed",
+                "study",
             ),
             row(
                 "kinematic viscosity (simulated)",
@@ -539,7 +539,7 @@ impl ParameterTable {
                 "m/s",
                 Some(conv.u_max()),
                 Some(("Ma", conv.mach())),
-                "seed",
+                "study",
             ),
             row(
                 "end time",
@@ -560,7 +560,7 @@ impl ParameterTable {
                 "m",
                 Some(conv.length_to_lattice(c.phys_diameter)),
                 Some(("D/H", c.phys_diameter / ch.phys_height)),
-                "seed",
+                "study",
             ));
             rows.push(row(
                 "cell centre x",
@@ -569,7 +569,7 @@ impl ParameterTable {
                 "m",
                 Some(conv.length_to_lattice(c.phys_center[0])),
                 Some(("x/H", c.phys_center[0] / ch.phys_height)),
-                "seed",
+                "study",
             ));
             rows.push(row(
                 "cell centre y",
@@ -578,7 +578,7 @@ impl ParameterTable {
                 "m",
                 Some(conv.length_to_lattice(c.phys_center[1])),
                 Some(("y/H", c.phys_center[1] / ch.phys_height)),
-                "seed",
+                "study",
             ));
             rows.push(row(
                 "cell stretching modulus",
@@ -587,10 +587,10 @@ impl ParameterTable {
                 "N/m",
                 Some(ks),
                 Some(("Ca = ρνu_max/k_s", c.ca)),
-                "seed",
+                "study",
             ));
             let bending_source = if c.bending_ratio == 0.0 {
-                "seed"
+                "study"
             } else {
                 "assumption"
             };
@@ -611,7 +611,7 @@ impl ParameterTable {
                 "",
                 Some(c.area_penalty),
                 Some(("k_a", c.area_penalty)),
-                "seed",
+                "study",
             ));
             rows.push(row(
                 "cell element length",
@@ -629,7 +629,7 @@ impl ParameterTable {
                 "kg/m³",
                 Some(c.density_ratio),
                 Some(("ρ_c/ρ", c.density_ratio)),
-                "seed",
+                "study",
             ));
         }
         if let (Some(p), Some(est)) = (cfg.particle.as_ref(), particle_estimate(cfg, conv)) {
@@ -640,7 +640,7 @@ impl ParameterTable {
                 "m",
                 Some(conv.length_to_lattice(p.phys_base)),
                 Some(("b/H", p.phys_base / ch.phys_height)),
-                "seed",
+                "study",
             ));
             rows.push(row(
                 "particle height",
@@ -649,7 +649,7 @@ impl ParameterTable {
                 "m",
                 Some(conv.length_to_lattice(p.phys_height())),
                 Some(("h/b", p.aspect_ratio)),
-                "seed",
+                "study",
             ));
             rows.push(row(
                 "particle centroid x",
@@ -658,7 +658,7 @@ impl ParameterTable {
                 "m",
                 Some(conv.length_to_lattice(p.phys_x)),
                 Some(("x/H", p.phys_x / ch.phys_height)),
-                "seed",
+                "study",
             ));
             rows.push(row(
                 "particle wall gap",
@@ -676,7 +676,7 @@ impl ParameterTable {
                 "kg/m³",
                 Some(p.density_ratio),
                 Some(("ρ_P/ρ", p.density_ratio)),
-                "seed",
+                "study",
             ));
             rows.push(row(
                 "particle element length",
@@ -696,7 +696,7 @@ impl ParameterTable {
                     "N/m",
                     Some(ks),
                     Some(("Ca_P", p.ca)),
-                    "seed",
+                    "study",
                 ));
                 rows.push(bending_row(
                     "particle",
@@ -715,7 +715,7 @@ impl ParameterTable {
                     "",
                     Some(p.area_penalty),
                     Some(("k_a", p.area_penalty)),
-                    "seed",
+                    "study",
                 ));
             }
         }
@@ -736,7 +736,7 @@ impl ParameterTable {
                     "N/m",
                     Some(sigma),
                     Some(("σ̃ = σH/(ρν²)", a.sigma_tilde)),
-                    "seed",
+                    "study",
                 ),
                 row(
                     "bond stiffness / viscous scale",
@@ -757,7 +757,7 @@ impl ParameterTable {
                     "m",
                     Some(conv.length_to_lattice(a.phys_y_cr)),
                     Some(("y_cr/H", a.phys_y_cr / ch.phys_height)),
-                    "seed",
+                    "study",
                 ),
                 row(
                     "bond rest length",
@@ -766,7 +766,7 @@ impl ParameterTable {
                     "m",
                     Some(stretch),
                     Some(("λ/y_cr", a.phys_rest_length / a.phys_y_cr)),
-                    "seed",
+                    "study",
                 ),
                 row(
                     "forward rate",
@@ -793,7 +793,7 @@ impl ParameterTable {
                     "",
                     None,
                     Some(("k_f0/k_r0", a.kf_over_kr0)),
-                    "seed",
+                    "study",
                 ),
                 row(
                     "transition-state stiffness",
@@ -820,7 +820,7 @@ impl ParameterTable {
                     "",
                     None,
                     Some(("ρ_L", a.ligand_density)),
-                    "seed",
+                    "study",
                 ),
                 row(
                     "ligand-bearing elements",
@@ -865,7 +865,7 @@ impl ParameterTable {
                 "",
                 Some(cfg.contact.repulsion_strength),
                 None,
-                "seed",
+                "study",
             ));
             if let Some(p) = &cfg.particle
                 && p.mechanics != ParticleMechanics::Fixed
@@ -918,7 +918,7 @@ impl ParameterTable {
                 "",
                 None,
                 None,
-                "assumption (mls_cubic_spline; seed reading mls_exponential) / option",
+                "assumption (mls_cubic_spline; study reading mls_exponential) / option",
             ));
             rows.push(row(
                 "membrane vertex velocity (explicit coupling)",
@@ -951,7 +951,7 @@ impl ParameterTable {
                 "",
                 None,
                 None,
-                "seed (probe) / option",
+                "study (probe) / option",
             ));
             if let Some(p) = &cfg.particle {
                 let lift = p.lift(conv.dx());
@@ -974,7 +974,7 @@ impl ParameterTable {
                 "m",
                 Some(cfg.ibm.probe_distance),
                 Some(("h_probe/Δx", cfg.ibm.probe_distance)),
-                "seed",
+                "study",
             ));
         }
         Ok(Self {

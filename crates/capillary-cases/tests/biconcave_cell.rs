@@ -1,8 +1,8 @@
-//! The biconcave cell alone (physics.md §1.1, §8) runs without self-intersection at N_H = 30 with its shape
+//! The biconcave cell alone (docs/model.md §1.1, §8) runs without self-intersection at N_H = 30 with its shape
 //! defaults (1Δx markers, exact bending 0.01 about the biconcave reference, `CellShape::default_marker_spacing`,
 //! `CellShape::default_bending`), and the 0.5Δx markers of the circular cell make it self-intersect when the vertex
 //! velocity is sampled at the vertices (the failure those defaults were chosen against; the adjoint velocity, the
-//! default since the eighth session, cures it too; crate README "Known limitations").
+//! default, cures it too; crate README "Known limitations").
 
 use capillary_cases::config::{BendingLaw, CellShape, SceneConfig};
 use capillary_cases::scene::{BuildOptions, Scene};
@@ -85,7 +85,7 @@ fn biconcave_cell_alone_runs_20000_steps_intact_with_its_area() {
     );
     assert!(
         worst < 1e-4,
-        "biconcave enclosed area drift {worst:e} >= 1e-4 over 20 000 steps (area penalty k_a = 1, physics.md §9.4: \
+        "biconcave enclosed area drift {worst:e} >= 1e-4 over 20 000 steps (area penalty k_a = 1, docs/model.md §9.4: \
          k_a = 1 conserves the area of biconcave cells; measured max 5.4e-6 to t·u_max/H = 5)"
     );
 }
@@ -93,7 +93,7 @@ fn biconcave_cell_alone_runs_20000_steps_intact_with_its_area() {
 #[test]
 fn biconcave_cell_at_half_lattice_spacing_self_intersects_with_vertex_sampled_velocity_only() {
     // the configuration before the shape defaults: 0.5Δx markers, no bending. With the vertex velocity sampled at
-    // the vertices (`ibm.membrane_velocity = "vertex"`, the default until the eighth session) the edges cross at
+    // the vertices (`ibm.membrane_velocity = "vertex"`, the former default) the edges cross at
     // step 69 888 (t·u_max/H = 1.29) with the cubic-spline kernel, at step 3 833 with the exponential MLS weight:
     // the growing mode is the zigzag of the vertices (adjacent edges strained in opposite senses), which the
     // midpoint forces cannot see. With the adjoint velocity (default) the zigzag is not driven and the same cell

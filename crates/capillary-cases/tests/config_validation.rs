@@ -1,5 +1,5 @@
 //! Configuration errors name the field, the value and the accepted range; the parameter table carries the
-//! physics.md §1.2/§2.1 numbers.
+//! docs/model.md §1.2/§2.1 numbers.
 
 use capillary_cases::DEFAULT_SCENE_TOML;
 use capillary_cases::config::SceneConfig;
@@ -108,7 +108,7 @@ fn scene_kind_requires_its_sections() {
 
 #[test]
 fn table_carries_the_physics_md_numbers() {
-    // At the seed's Re (τ = 1, N_H = 75) the table must reproduce physics.md §2.1 row 2: Δt = 1.39e-9 s,
+    // At the study's Re (τ = 1, N_H = 75) the table must reproduce docs/model.md §2.1 row 2: Δt = 1.39e-9 s,
     // k_s,lu = 3.70e-3, σ_lu = 3.70e-4; and §1.2: k_s = 1.92e-3 N/m, σ = 1.92e-4 N/m.
     let mut c = default_cfg();
     c.lattice.n_h = 75;
@@ -126,36 +126,36 @@ fn table_carries_the_physics_md_numbers() {
     let rel = |a: f64, b: f64| ((a - b) / b).abs();
     assert!(
         rel(find("Δt").si.unwrap(), 1.39e-9) < 5e-3,
-        "Δt (physics.md §2.1)"
+        "Δt (docs/model.md §2.1)"
     );
     let ks = find("k_s");
     assert!(
         rel(ks.lattice.unwrap(), 3.70e-3) < 5e-3,
-        "k_s,lu {:?} (physics.md §2.1)",
+        "k_s,lu {:?} (docs/model.md §2.1)",
         ks.lattice
     );
     assert!(
         rel(ks.si.unwrap(), 1.92e-3) < 1e-6,
-        "k_s SI {:?} (physics.md §1.2)",
+        "k_s SI {:?} (docs/model.md §1.2)",
         ks.si
     );
     let sg = find("σ");
     assert!(
         rel(sg.lattice.unwrap(), 3.70e-4) < 5e-3,
-        "σ_lu {:?} (physics.md §2.1)",
+        "σ_lu {:?} (docs/model.md §2.1)",
         sg.lattice
     );
     assert!(
         rel(sg.si.unwrap(), 1.92e-4) < 1e-6,
-        "σ SI {:?} (physics.md §1.2)",
+        "σ SI {:?} (docs/model.md §1.2)",
         sg.si
     );
     assert_eq!(
         t.nodes,
         (751, 76),
-        "(10 N_H + 1)(N_H + 1) nodes (physics.md §2.1)"
+        "(10 N_H + 1)(N_H + 1) nodes (docs/model.md §2.1)"
     );
-    // k_BT in units ρν²H: 3.96e-7 (physics.md §1.2)
+    // k_BT in units ρν²H: 3.96e-7 (docs/model.md §1.2)
     let kbt = find("k_BT").lattice.unwrap() / (conv.nu() * conv.nu() * 75.0);
     assert!(rel(kbt, 3.96e-7) < 5e-3, "k_BT/(ρν²H) {kbt}");
     let md = t.to_markdown();

@@ -215,10 +215,10 @@ fn soft_particle_is_lifted_and_its_bonds_start_at_rest() {
 }
 
 /// The soft particle's bending modulus is a physical group, `B = bending_size_ratio · k_s b²`, so trading
-/// resolution does not soften the particle (before the sixth session it was `B = 0.5 k_s Δx²`, which fell as
-/// (30/N_H)²). References independent of the converter: `k_s = ρνu_max/Ca` in SI (physics.md §1.2) for the table,
+/// resolution does not soften the particle (formerly it was `B = 0.5 k_s Δx²`, which fell as
+/// (30/N_H)²). References independent of the converter: `k_s = ρνu_max/Ca` in SI (docs/model.md §1.2) for the table,
 /// and for the membrane the scene builds `k_s,lu = ν_lu u_lu/Ca` with `ν_lu = (τ − ½)/3`, `u_lu = Re_sim ν_lu/N_H`
-/// (physics.md §2.1), `B_lu = ratio·(b/Δx)² k_s,lu` and the exact law's vertex constant `k_b = B_lu/ℓ̄₀`.
+/// (docs/model.md §2.1), `B_lu = ratio·(b/Δx)² k_s,lu` and the exact law's vertex constant `k_b = B_lu/ℓ̄₀`.
 #[test]
 fn particle_bending_modulus_does_not_change_with_resolution() {
     use capillary_cases::table::ParameterTable;
@@ -293,13 +293,13 @@ fn the_former_particle_bending_key_is_refused_naming_the_new_one() {
 fn particle_wall_truncation_reaches_the_contact_and_removes_the_jump_at_the_cut_off() {
     use capillary_cases::coupling::contact::Contact;
     use ibm_mls::{Pt2, Vec2};
-    // The seed's law |F| = C (Δx/d)^{5/2} (physics.md §6.1), evaluated here from the formula.
+    // The study's law |F| = C (Δx/d)^{5/2} (docs/model.md §6.1), evaluated here from the formula.
     let law = |c: f64, d: f64| c * d.powf(-2.5);
     let soft = soft_cfg();
     assert_eq!(
         soft.contact.particle_wall_truncation,
         membrane::Truncation::ForceShifted,
-        "default since the seventh session (config.rs doc of `particle_wall_truncation`)"
+        "the default (config.rs doc of `particle_wall_truncation`)"
     );
     let hard = cfg_from(
         capillary_cases::DEFAULT_SCENE_TOML,
@@ -325,7 +325,7 @@ fn particle_wall_truncation_reaches_the_contact_and_removes_the_jump_at_the_cut_
     };
     let c = soft.contact.repulsion_strength;
     let jump = law(c, d_c);
-    // the size the config doc states for the hard cut-off's jump: ≈ 1.9 k_s, k_s = ν_lu u_max,lu/Ca (physics.md
+    // the size the config doc states for the hard cut-off's jump: ≈ 1.9 k_s, k_s = ν_lu u_max,lu/Ca (docs/model.md
     // §2.1), measured on the force the contact applies just inside the cut-off
     let k_s = conv.nu() * conv.u_max() / soft.particle.as_ref().unwrap().ca;
     let ratio = force_at(&hard, d_c * (1.0 - 1e-9)).y / k_s;
@@ -385,7 +385,7 @@ fn rigid_particle_wall_constraint_holds_an_anchored_particle_that_the_repulsion_
     assert_eq!(
         cfg("").contact.rigid_particle_wall,
         RigidWallContact::Constraint,
-        "default since the eighth session (config.rs doc of `rigid_particle_wall`)"
+        "the default (config.rs doc of `rigid_particle_wall`)"
     );
     // The circular cell over the rigid h/b = 0.25 particle with anchored bonds (Hammer & Apte), N_H = 30: the
     // passing cell presses the particle towards the wall. Measured: with the repulsion (stiffness 5F/(2d), far

@@ -1,5 +1,5 @@
 //! End to end: short coarse runs of the study's scenes checked against its qualitative outcomes
-//! (physics.md §9.5): a cell squeezed past a fixed particle stretches more than the cell alone, passes it (the
+//! (docs/model.md §9.5): a cell squeezed past a fixed particle stretches more than the cell alone, passes it (the
 //! cell–particle distance falls, then rises), and a fixed particle keeps N_L ≡ 1; a rigid adhering particle
 //! alone stays bound. At the default N_H = 30 and short (t·u_max/H = 2) so that it runs in CI.
 
@@ -68,7 +68,7 @@ fn cell_squeezed_past_a_fixed_particle_stretches_more_than_alone_and_passes_it()
     );
     assert!(
         nl.iter().all(|&v| v == 1.0),
-        "a fixed particle keeps N_L ≡ 1 (σ = ∞, physics.md §7.2)"
+        "a fixed particle keeps N_L ≡ 1 (σ = ∞, docs/model.md §7.2)"
     );
 }
 

@@ -1,13 +1,13 @@
-//! Qualitative regression against the seed's reported outcomes (physics.md §9.5). Long (≈ 100 s each at the
+//! Qualitative regression against the study's reported outcomes (docs/model.md §9.5). Long (≈ 100 s each at the
 //! default N_H = 30, simulated Re = 0.1), so ignored; run with `cargo test -p capillary-cases --release -- --ignored`.
 //!
-//! Measured on 2026-12-15 (fifth session) with the defaults (explicit-force membrane coupling, MLS cubic-spline
+//! Measured on 2026-12-15 with the defaults (explicit-force membrane coupling, MLS cubic-spline
 //! kernel, cell marker spacing 0.5 Δx, the study's k_b = 0 for the circular cell; study sweep, docs/reproduction.md):
-//! - Cell Alone, circular: δp(t·u_max/H = 5) = 0.0183 (max 0.0216 at t* = 0.74), seed 0.034 → NOT met (−46 %).
+//! - Cell Alone, circular: δp(t·u_max/H = 5) = 0.0183 (max 0.0216 at t* = 0.74), study 0.034 → NOT met (−46 %).
 //!   With the exponential MLS weight it was 0.0449–0.0555 and still rising: the kernel's drift (crate README).
-//! - Fixed rigid particle, h/b = 1: δp_max = 0.0611 at t* = 2.26, seed 0.088 → NOT met (−31 %).
+//! - Fixed rigid particle, h/b = 1: δp_max = 0.0611 at t* = 2.26, study 0.088 → NOT met (−31 %).
 //!
-//! The assertions use the seed's numbers with a 25 % tolerance, so both tests currently fail; they are kept as
+//! The assertions use the study's numbers with a 25 % tolerance, so both tests currently fail; they are kept as
 //! the honest statement of the gap.
 
 use capillary_cases::config::ParticleMechanics;
@@ -36,7 +36,7 @@ fn run(cfg: &capillary_cases::config::SceneConfig) -> capillary_cases::observabl
 }
 
 #[test]
-#[ignore = "≈60 s; seed δp → 0.034 not met (measured 0.0183, see module doc)"]
+#[ignore = "≈60 s; study δp → 0.034 not met (measured 0.0183, see module doc)"]
 fn cell_alone_perimeter_change_matches_the_seed() {
     let cfg = capillary_cases::scenes::find("cell_alone")
         .unwrap()
@@ -46,12 +46,12 @@ fn cell_alone_perimeter_change_matches_the_seed() {
     let dp = s.delta_p_final.unwrap();
     assert!(
         (dp - 0.034).abs() < 0.25 * 0.034,
-        "Cell Alone δp(t*=5) = {dp}, seed 0.034 ± 25 % (physics.md §9.5)"
+        "Cell Alone δp(t*=5) = {dp}, study 0.034 ± 25 % (docs/model.md §9.5)"
     );
 }
 
 #[test]
-#[ignore = "≈70 s; seed δp_max = 0.088 not met (measured 0.0611, see module doc)"]
+#[ignore = "≈70 s; study δp_max = 0.088 not met (measured 0.0611, see module doc)"]
 fn fixed_particle_hb1_perimeter_peak_matches_the_seed() {
     let mut cfg = capillary_cases::scenes::find("cell_over_adhering_particle")
         .unwrap()
@@ -66,6 +66,6 @@ fn fixed_particle_hb1_perimeter_peak_matches_the_seed() {
     let dp = s.delta_p_max.unwrap();
     assert!(
         (dp - 0.088).abs() < 0.25 * 0.088,
-        "fixed h/b = 1 δp_max = {dp}, seed 0.088 ± 25 % (physics.md §9.5)"
+        "fixed h/b = 1 δp_max = {dp}, study 0.088 ± 25 % (docs/model.md §9.5)"
     );
 }

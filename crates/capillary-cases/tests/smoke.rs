@@ -1,4 +1,4 @@
-//! Every registered scene builds and runs 50 coarse steps with finite fields (style.md §7: examples are smoke-tested).
+//! Every registered scene builds and runs 50 coarse steps with finite fields.
 
 use capillary_cases::scene::{BuildOptions, Scene};
 use capillary_cases::scenes::SCENES;
@@ -76,6 +76,6 @@ fn soft_particle_with_exact_bending_builds_and_steps() {
     }
     assert!(
         s.sample().n_l.unwrap() > 0.0,
-        "bonds hold at the start (physics.md §1.3.6)"
+        "bonds hold at the start (docs/model.md §1.3.6)"
     );
 }

@@ -1,7 +1,7 @@
 //! The soft particle's zigzag mode (crate README, "Soft particles"). The explicit coupling spreads the vertex forces
 //! at the element midpoints, `f_l ds_l = ½(F_l + F_{l+1})`, which annihilates the alternating vertex mode: the
 //! fluid neither feels nor restores a zigzag of the vertices. Sampling the vertex velocity at the vertices
-//! (`ibm.membrane_velocity = "vertex"`, the default until the eighth session) drives that mode; the adjoint
+//! (`ibm.membrane_velocity = "vertex"`, the former default) drives that mode; the adjoint
 //! velocity `ẋ_v = ½(u(X_{v−1}) + u(X_v))` (default) does not.
 //!
 //! Scene: the circular cell over the soft h/b = 1 particle of the study matrix, N_H = 30, Re_sim 0.05, seed 42.

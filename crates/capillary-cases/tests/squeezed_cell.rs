@@ -1,7 +1,7 @@
 //! The bending-free circular cell (the study's k_b = 0) squeezed over a rigid adhering h/b = 0.5 particle (the
-//! study's matrix, physics.md §1.1), N_H = 30, τ = 1, Re_sim 0.1, seed 42: with physics.md §5.2's exponential MLS
+//! study's matrix, docs/model.md §1.1), N_H = 30, τ = 1, Re_sim 0.1, seed 42: with docs/model.md §5.2's exponential MLS
 //! weight, the vertex velocity sampled at the vertices (`MembraneVelocity::Vertex`) and the particle–wall
-//! repulsion on the rigid particle (`RigidWallContact::Repulsion`; both the defaults until the eighth session; with
+//! repulsion on the rigid particle (`RigidWallContact::Repulsion`; both the former defaults; with
 //! the wall constraint the same run reaches t* = 2.5, δp max 0.058) the compressed membrane drifts into marker-scale folds and stops with a self-intersection of the cell at
 //! t·u_max/H = 2.20; with the default cubic-spline weight (`KernelKind`: a translation-invariant enough kernel,
 //! `crates/ibm-mls/tests/self_coupling.rs`) it passes that point intact, and so does the exponential weight with
@@ -87,14 +87,14 @@ fn with_the_default_kernel_the_bending_free_squeezed_cell_runs() {
     });
     assert!(
         dp > 0.005 && dp < 0.2,
-        "δp max = {dp} by t* = {T_END}: the squeezed cell stretches (study: 0.034–0.088, physics.md §9.5)"
+        "δp max = {dp} by t* = {T_END}: the squeezed cell stretches (study: 0.034–0.088, docs/model.md §9.5)"
     );
 }
 
 #[test]
 fn with_the_adjoint_velocity_the_exponential_weight_runs_too() {
     // the marker-scale folds were the zigzag mode of the vertices, driven by vertex-sampled velocities that the
-    // midpoint forces cannot restore; the adjoint velocity (default since the eighth session) does not drive it.
+    // midpoint forces cannot restore; the adjoint velocity (the default) does not drive it.
     // Same configuration as the folding run above except the velocity.
     let dp = squeezed(
         KernelKind::MlsExponential,
@@ -107,6 +107,6 @@ fn with_the_adjoint_velocity_the_exponential_weight_runs_too() {
     });
     assert!(
         dp > 0.005 && dp < 0.2,
-        "δp max = {dp} by t* = {T_END}: the squeezed cell stretches (study: 0.034–0.088, physics.md §9.5)"
+        "δp max = {dp} by t* = {T_END}: the squeezed cell stretches (study: 0.034–0.088, docs/model.md §9.5)"
     );
 }

@@ -1,4 +1,4 @@
-//! The coupled step order documented on `Scene::step` (style.md §4) is the one executed, for every scene kind,
+//! The coupled step order documented on `Scene::step` is the one executed, for every scene kind,
 //! and the Eulerian force field is cleared exactly once per step.
 
 use capillary_cases::scene::{BuildOptions, STAGES, Scene};
@@ -81,18 +81,18 @@ fn a_scene_builds_only_the_parts_it_needs() {
     let fixed = Scene::build(&c, &BuildOptions::default()).unwrap();
     assert!(
         fixed.adhesion.is_none(),
-        "no kinetics for a fixed particle (physics.md §7.2)"
+        "no kinetics for a fixed particle (docs/model.md §7.2)"
     );
     assert_eq!(
         fixed.sample().n_l,
         Some(1.0),
-        "N_L ≡ 1 for the fixed particle (physics.md §7.2)"
+        "N_L ≡ 1 for the fixed particle (docs/model.md §7.2)"
     );
 }
 
 #[test]
 fn plain_channel_holds_the_poiseuille_profile() {
-    // physics.md §9.1 A: Zou–He parabolic inlet, pressure outlet, on-node walls; relative L2 error < 1e-3
+    // docs/model.md §9.1 A: Zou–He parabolic inlet, pressure outlet, on-node walls; relative L2 error < 1e-3
     let mut cfg = capillary_cases::scenes::find("channel_poiseuille")
         .unwrap()
         .config()
@@ -117,6 +117,6 @@ fn plain_channel_holds_the_poiseuille_profile() {
     let err = (num / den).sqrt();
     assert!(
         err < 1e-3,
-        "Poiseuille relative L2 error {err} >= 1e-3 (analytic, physics.md §9.1)"
+        "Poiseuille relative L2 error {err} >= 1e-3 (analytic, docs/model.md §9.1)"
     );
 }

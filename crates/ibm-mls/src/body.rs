@@ -1,6 +1,6 @@
 //! Bodies as seen by the immersed boundary: the [`LagrangianBody`] trait, and element geometry of closed chains.
 //!
-//! Discretisation (physics.md §5.1): a body is a closed chain of vertices in counter-clockwise order; element l joins
+//! Discretisation (docs/model.md §5.1): a body is a closed chain of vertices in counter-clockwise order; element l joins
 //! vertex l to vertex l + 1 (mod n); its marker sits at the element centroid; the outward normal of edge a → b is
 //! (t_y, −t_x) with t = (b − a)/|b − a|; marker forces are split ½/½ to the element's two vertices.
 
@@ -22,7 +22,7 @@ pub enum MarkerForcing<'a> {
     Velocity(&'a [Vec2]),
 }
 
-/// A body that carries IB markers. The consumer-owned interface trait of the coupling (style.md §3).
+/// A body that carries IB markers. The interface trait of the coupling, owned by this crate because the IBM is what needs markers.
 ///
 /// Implementors are usually one-step borrowing adapters around a membrane or rigid body.
 pub trait LagrangianBody {
@@ -124,7 +124,7 @@ pub fn chain_signed_area(vertices: &[Pt2]) -> f64 {
         * 0.5
 }
 
-/// Adds the element forces to the vertices, ½/½ to the two ends of each element (physics.md §5.1).
+/// Adds the element forces to the vertices, ½/½ to the two ends of each element (docs/model.md §5.1).
 /// `vertex_forces` has one entry per vertex, `element_forces` one per element (same count). Adds, never overwrites.
 pub fn split_to_vertices(
     element_forces: &[Vec2],
@@ -401,7 +401,7 @@ mod tests {
         }
         assert!(
             closure.norm() < 1e-12,
-            "Σ n l = {closure:?} != 0 on a closed chain (physics.md §5.6)"
+            "Σ n l = {closure:?} != 0 on a closed chain (docs/model.md §5.6)"
         );
     }
 

@@ -1,7 +1,7 @@
 //! The ε-corrected spreading weights of Pinelli et al. (2010) and Favier, Revell & Pinelli (2014), for MLS or
 //! tensor kernels; the only module that uses faer.
 //!
-//! In lattice units (Δx = 1) the marker system of physics.md §5.5, A ε = 1 with
+//! In lattice units (Δx = 1) the marker system of docs/model.md §5.5, A ε = 1 with
 //! A_lm = ds_m Σ_k φ_k(X_l) φ_k(X_m) and spreading coefficient c_l = ε_l ds_l, is the symmetric system
 //!
 //! B c = 1,  B_lm = Σ_k φ_k(X_l) φ_k(X_m),

@@ -6,7 +6,7 @@
 
 use crate::{IbmError, Vec2};
 
-/// Squared lattice speed of sound c_s² = 1/3 \[lu²/lu²\]; the pressure is p = c_s² ρ (physics.md §3.2).
+/// Squared lattice speed of sound c_s² = 1/3 \[lu²/lu²\]; the pressure is p = c_s² ρ (docs/model.md §3.2).
 pub const CS2: f64 = 1.0 / 3.0;
 
 /// Shape and periodicity of a 2D node grid (lattice units).

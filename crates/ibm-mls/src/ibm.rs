@@ -6,7 +6,7 @@ use crate::{
     MarkerForcing, Pt2, Stencil, Vec2,
 };
 
-/// How marker forces are spread to the grid (physics.md §5.5; choice §10.4).
+/// How marker forces are spread to the grid (docs/model.md §5.5; choice §10.4).
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Spreading {
@@ -28,7 +28,7 @@ pub enum Spreading {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DirectForcingScheme {
-    /// γ = 2, the workspace default (physics.md §5.4, last paragraph \[derived\]). Pass as `GridView::u` the
+    /// γ = 2, the workspace default (docs/model.md §5.4, last paragraph \[derived\]). Pass as `GridView::u` the
     /// velocity of the current populations with the force already in the field at entry (for lbm-core: fill the
     /// other forces, `compute_macroscopic()`, then couple; with an empty field this is the unforced u*). The force
     /// then acts only through the Guo half-shift, and the velocity the fluid reports at the markers after forcing is
@@ -298,7 +298,7 @@ impl<K: Kernel> Ibm<K> {
         }
     }
 
-    /// Interpolates a vector field at the cached markers: `out\[l\] = Σ_k φ_k(X_l) field\[k\]` (physics.md §5.3).
+    /// Interpolates a vector field at the cached markers: `out\[l\] = Σ_k φ_k(X_l) field\[k\]` (docs/model.md §5.3).
     /// Overwrites `out`. Units: those of the field.
     pub fn interpolate_vector_into(
         &self,
@@ -331,7 +331,7 @@ impl<K: Kernel> Ibm<K> {
         Ok(())
     }
 
-    /// Spreads marker force densities F_l \[lu\] to the grid: `f_k += Σ_l c_l φ_k(X_l) F_l` (physics.md §5.5), the
+    /// Spreads marker force densities F_l \[lu\] to the grid: `f_k += Σ_l c_l φ_k(X_l) F_l` (docs/model.md §5.5), the
     /// exact transpose of interpolation scaled by c_l. Adds to the field, never overwrites.
     ///
     /// Conservation: Σ_k f_k Δx² = Σ_l c_l F_l Δx; adjointness: Σ_l c_l U_l·F_l = Σ_k u_k·f_k for U = I\[u\].
@@ -347,7 +347,7 @@ impl<K: Kernel> Ibm<K> {
         Ok(())
     }
 
-    /// Direct forcing of all cached markers towards the desired velocities `desired` \[lu\] (physics.md §5.4):
+    /// Direct forcing of all cached markers towards the desired velocities `desired` \[lu\] (docs/model.md §5.4):
     /// F_l = γ ρ_l (U^d_l − U_l), spread with [`Ibm::spread_into`], repeated `config.iterations` times
     /// (multi-direct), where U_l = Σ_k φ_k (u_k + Δf_k/(γ ρ_k)) and Δf is what this call added to the field.
     ///

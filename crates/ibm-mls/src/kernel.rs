@@ -2,7 +2,7 @@
 //!
 //! Two families implement [`Kernel`]:
 //! - [`Mls`]: moving-least-squares shape functions with the linear basis (1, x, y) on the 3×3 node block
-//!   (Vanella & Balaras 2009, J. Comput. Phys. 228:6617; physics.md §5.2), generic over the [`WeightFunction`].
+//!   (Vanella & Balaras 2009, J. Comput. Phys. 228:6617; docs/model.md §5.2), generic over the [`WeightFunction`].
 //!   Linear fields are reproduced exactly everywhere, walls included (the block is clamped inside the domain).
 //! - [`Roma3`] and [`Peskin4`]: the classic tensor-product discrete delta functions, φ_k = δ(X − x_k)δ(Y − y_k)
 //!   (Roma, Grotberg & Peskin 1999, J. Comput. Phys. 153:509; Peskin 2002, Acta Numerica 11:479). They reproduce
@@ -170,14 +170,14 @@ fn wrap_index(i: i64, n: usize) -> usize {
 }
 
 /// Moving-least-squares kernel with the linear basis p = (1, x, y) on the 3×3 block around the nearest node
-/// (Vanella & Balaras 2009; physics.md §5.2), weight `W` ([`crate::Exponential`] by default).
+/// (Vanella & Balaras 2009; docs/model.md §5.2), weight `W` ([`crate::Exponential`] by default).
 ///
 /// With p_k = p(x_k − X) (the basis centred at the point, which leaves φ unchanged and keeps A well scaled):
 /// A = Σ_k W_k p_k p_kᵀ, γ = A⁻¹ p(0), φ_k = γᵀ p_k W_k;
 /// ∂_X γ = A⁻¹(∂_X p(0) − (∂_X A) γ), ∂_X A = Σ_k (∂_X W_k) p_k p_kᵀ, ∂_X φ_k = (∂_X γ)ᵀ p_k W_k + γᵀ p_k ∂_X W_k.
 ///
 /// Near a non-periodic wall the block is clamped inside the domain (wall nodes in, none outside)
-/// \[assumption, physics.md §5.2\]; on a periodic axis it wraps. The 1-norm condition number of A is checked against
+/// \[assumption, docs/model.md §5.2\]; on a periodic axis it wraps. The 1-norm condition number of A is checked against
 /// [`Mls::max_condition`]; beyond it (or if A is singular) [`Kernel::build`] returns [`IbmError::IllConditioned`].
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -354,7 +354,7 @@ trait Delta1d {
     fn eval(r: f64) -> (f64, f64);
 }
 
-/// Roma, Grotberg & Peskin (1999) 3-point function (physics.md §5.5), r = |d|/Δx:
+/// Roma, Grotberg & Peskin (1999) 3-point function (docs/model.md §5.5), r = |d|/Δx:
 /// δ = (1 + √(1 − 3r²))/3 for r ≤ ½; (5 − 3r − √(1 − 3(1 − r)²))/6 for ½ < r ≤ 3/2; 0 beyond.
 /// 2D weight φ_k = δ(X − x_k) δ(Y − y_k). Moments: Σδ = 1, Σ(x − x_k)δ = 0, Σδ² = 1/2.
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -1,4 +1,4 @@
-//! Field sampling at arbitrary points and hydrodynamic loads by normal probes (physics.md §5.6; the study's
+//! Field sampling at arbitrary points and hydrodynamic loads by normal probes (docs/model.md §5.6; the study's
 //! eqs. 14–15).
 
 use crate::{CS2, Element, GridView, IbmError, Kernel, Pt2, Stencil, StencilGradient, Vec2};
@@ -79,7 +79,7 @@ fn sample_with(st: &Stencil, g: &StencilGradient, grid: &GridView<'_>) -> FieldS
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ProbeIntegration {
-    /// The study's rule (seed eqs. 14–15; physics.md §5.6): the traction sampled at the probe is taken as the wall
+    /// The study's rule (study eqs. 14–15; docs/model.md §5.6): the traction sampled at the probe is taken as the wall
     /// traction and multiplied by the element length, F_l = (−p n + τ·n)(X_p) l_l. Its error is first order in h/R
     /// (R the local radius of curvature): the traction decays away from the wall roughly as R/(R + h), as the force
     /// transmitted through a contour is nearly the same at every radius. Default.
@@ -101,7 +101,7 @@ pub enum ProbeIntegration {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProbeParams {
-    /// Probe distance h along the outward normal \[Δx\], default 1.2 (the study, physics.md §5.6).
+    /// Probe distance h along the outward normal \[Δx\], default 1.2 (the study, docs/model.md §5.6).
     pub distance: f64,
     /// Dynamic viscosity μ = ρ0 ν \[lu\] (ν = c_s²(τ − ½) for BGK).
     pub mu: f64,
@@ -186,7 +186,7 @@ pub struct LoadReport {
     pub torque: f64,
 }
 
-/// Hydrodynamic loads on a body by normal probes (physics.md §5.6; seed eqs. 14–15):
+/// Hydrodynamic loads on a body by normal probes (docs/model.md §5.6; study eqs. 14–15):
 /// for element l with centroid X_l, outward normal n_l and length l_l, probe X_p = X_l + h n_l (h = 1.2 Δx);
 /// p_l = c_s² ρ(X_p) − p_ref (plus ρ (a_l·n_l) h if `accelerations` are given: the wall pressure
 /// p(X_p) − (∂p/∂n) h with ∂p/∂n = −ρ a·n, as in the `Loads` source); ∇u(X_p) from the kernel derivatives,

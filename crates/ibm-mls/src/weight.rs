@@ -1,5 +1,5 @@
 //! MLS weight functions `w(r)`, r = |X − x_k| / r_w, and the tensor-product weight W = w(r_x) w(r_y)
-//! (physics.md §5.2).
+//! (docs/model.md §5.2).
 
 use crate::IbmError;
 
@@ -18,11 +18,11 @@ pub trait WeightFunction: Copy + Send + Sync + 'static + core::fmt::Debug {
     fn weight_derivative(&self, r: f64) -> f64;
 }
 
-/// Exponential (Gaussian-like) weight, the default (physics.md §5.2):
+/// Exponential (Gaussian-like) weight, the default (docs/model.md §5.2):
 /// `w(r) = exp\[−(r/α)²\]` for r ≤ 1, else 0, with α = 0.3 and support r_w = 1.5 Δx.
 ///
 /// Source: melt_IBM `um_MLS_3d.f90` (`Weight_W3`; part.in WCON = 0.3, WSCL = 1.5), the de Tullio/Verzicco lineage of
-/// the study; chosen as default for that reason \[assumption, physics.md §10.3\].
+/// the study; chosen as default for that reason \[assumption, docs/model.md §10.3\].
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Exponential {
@@ -93,7 +93,7 @@ impl WeightFunction for Exponential {
     }
 }
 
-/// Cubic-spline weight (physics.md §5.2), support r_w = 1.6 Δx by default:
+/// Cubic-spline weight (docs/model.md §5.2), support r_w = 1.6 Δx by default:
 /// `w(r) = 2/3 − 4r² + 4r³` (r ≤ ½), `4/3 − 4r + 4r² − (4/3) r³` (½ < r ≤ 1), else 0.
 ///
 /// Source: mls_mod default `Weight_W1` with `ds = 1.60*delta`, after Liu & Gu's meshfree textbook.

@@ -1,4 +1,4 @@
-//! Interpolation/spreading adjointness and conservation (physics.md §5.5), for random markers near walls too:
+//! Interpolation/spreading adjointness and conservation (docs/model.md §5.5), for random markers near walls too:
 //! - adjointness Σ_l c_l U_l·F_l Δx = Σ_k u_k·f_k Δx² with U = I[u], f = S[F] (c_l = ds_l/Δx, or ε-corrected);
 //! - total force Σ_k f_k Δx² = Σ_l c_l F_l Δx (every kernel, everywhere: Σφ = 1);
 //! - torque Σ_k x_k × f_k Δx² = Σ_l X_l × c_l F_l Δx (MLS everywhere; tensor kernels with their support inside).

@@ -1,5 +1,5 @@
 //! Fixed circular cylinder with direct forcing: no-slip residual at the markers after forcing
-//! (physics.md §5.4: "for a fixed cylinder the residual |U(X_l) − U^d|/U_ref after correction is O(10⁻²) or
+//! (docs/model.md §5.4: "for a fixed cylinder the residual |U(X_l) − U^d|/U_ref after correction is O(10⁻²) or
 //! smaller").
 //!
 //! The fluid is a synthetic unforced field u* on a 64 × 48 grid (periodic in x, walls in y), ρ = 1; the cylinder
@@ -106,7 +106,7 @@ fn check<K: Kernel>(kernel: K, one: f64, five: f64, ten: f64) {
     );
     assert!(
         s[3] < ten,
-        "{}: 10-iteration residual {} > {ten} (physics.md §5.4: O(1e-2) or smaller)",
+        "{}: 10-iteration residual {} > {ten} (docs/model.md §5.4: O(1e-2) or smaller)",
         K::NAME,
         s[3]
     );

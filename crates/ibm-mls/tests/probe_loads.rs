@@ -1,4 +1,4 @@
-//! Normal-probe loads (physics.md §5.6) against analytic fields sampled by MLS on a 64 × 64 wall-bounded grid,
+//! Normal-probe loads (docs/model.md §5.6) against analytic fields sampled by MLS on a 64 × 64 wall-bounded grid,
 //! for a regular 200-gon of radius R = 10 lu (centroid radius R_c = R cos(π/N), element length l = 2R sin(π/N)).
 //!
 //! - Linear pressure p = p0 + g·x, u = 0: MLS reproduces it exactly, so the probe force is the polygon sum

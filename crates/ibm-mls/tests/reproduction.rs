@@ -1,4 +1,4 @@
-//! Shape-function identities (physics.md §5.2, [derived]): partition of unity Σφ_k = 1, linear reproduction
+//! Shape-function identities (docs/model.md §5.2, [derived]): partition of unity Σφ_k = 1, linear reproduction
 //! Σφ_k x_k = X, derivative identities Σ∂_Xφ_k = 0, Σ∂_Xφ_k x_k = 1, Σ∂_Xφ_k y_k = 0 (y alike), derivatives equal
 //! to finite differences of φ, and exact interpolation of linear fields and their gradients — for random points,
 //! walls and corners included (MLS), interior and near walls (tensor kernels: partition of unity only near walls).

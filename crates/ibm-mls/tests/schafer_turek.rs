@@ -1,8 +1,8 @@
-//! Schäfer & Turek (1996) benchmark 2D-1 (steady flow past a cylinder, Re = 20; physics.md §9.3) with lbm-core and
+//! Schäfer & Turek (1996) benchmark 2D-1 (steady flow past a cylinder, Re = 20; docs/model.md §9.3) with lbm-core and
 //! a direct-forced cylinder: C_D, C_L and Δp at several resolutions, both load methods (normal probes, the study's;
 //! and the direct-forcing reaction), with and without marker retraction. Set-up: `tests/common/schafer_turek.rs`.
 //!
-//! Reference (Schäfer & Turek 1996; physics.md §9.3): C_D ∈ [5.57, 5.59], C_L ∈ [0.0104, 0.0110],
+//! Reference (Schäfer & Turek 1996; docs/model.md §9.3): C_D ∈ [5.57, 5.59], C_L ∈ [0.0104, 0.0110],
 //! Δp ∈ [0.1172, 0.1176]. Measured figures and their discussion: VALIDATION.md §5.
 //!
 //! Two error sources were measured and are handled here:
@@ -142,7 +142,7 @@ fn schafer_turek_2d1_drag_within_two_percent() {
         );
         assert!(
             o.cl_reaction > 0.0 && rel(o.cl_reaction, CL_REF) < 0.2,
-            "N_D = {n}: reaction C_L {} not within 20 % of 0.0107 (physics.md §9.3: 10–30 % usual)",
+            "N_D = {n}: reaction C_L {} not within 20 % of 0.0107 (docs/model.md §9.3: 10–30 % usual)",
             o.cl_reaction
         );
         assert!(
@@ -214,7 +214,7 @@ fn schafer_turek_2d1_resolution_study_with_retraction() {
     }
 }
 
-/// The published probe rule alone (seed eqs. 14–15, element integration, 1.2 Δx) within 2 %: NOT met at the
+/// The published probe rule alone (study eqs. 14–15, element integration, 1.2 Δx) within 2 %: NOT met at the
 /// resolutions affordable here (N_D = 40 retracted, u_max = 0.025: 5.184, −7.1 %; N_D = 40 on the surface,
 /// u_max = 0.1: 5.315, −4.8 %). It converges at an observed order of 0.56 (N_D = 20, 30, 40), so 2 % would need
 /// N_D of several hundred. Kept as the honest target. About 30 minutes.

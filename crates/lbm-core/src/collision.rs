@@ -56,7 +56,7 @@ fn check_tau(tau: f64) -> Result<(), LbmError> {
 }
 
 /// Bhatnagar–Gross–Krook single-relaxation-time collision,
-/// f_i ← f_i − (f_i − f_i^eq)/τ (physics.md §3.2).
+/// f_i ← f_i − (f_i − f_i^eq)/τ (docs/model.md §3.2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Bgk {

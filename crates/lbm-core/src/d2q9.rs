@@ -8,7 +8,7 @@
 //!   7   4   8        opposites: 1↔3, 2↔4, 5↔7, 6↔8
 //! ```
 //!
-//! The numbering is that of the study (Coclite et al., eq. 3; physics.md §3.1). Lattice units:
+//! The numbering is that of the study (Coclite et al., eq. 3; docs/model.md §3.1). Lattice units:
 //! Δx = Δt = 1, speed of sound c_s² = 1/3.
 
 /// Number of discrete velocities.
@@ -47,7 +47,7 @@ pub const OPPOSITE: [usize; Q] = [0, 3, 4, 1, 2, 7, 8, 5, 6];
 pub const CS2: f64 = 1.0 / 3.0;
 
 /// Second-order equilibrium f_i^eq = w_i ρ [1 + e_i·u/c_s² + (e_i·u)²/(2c_s⁴) − u²/(2c_s²)]
-/// (physics.md §3.2), written into `out`.
+/// (docs/model.md §3.2), written into `out`.
 ///
 /// Computed by opposite pairs: for a pair (i, ī) the even part w_i ρ (1 + 4.5(e_i·u)² − 1.5u²) is
 /// shared and the odd part ±3 w_i ρ e_i·u changes sign, which halves the work of the cell loop.
@@ -98,7 +98,7 @@ mod tests {
 
     #[test]
     fn numbering_matches_study_angles() {
-        // physics.md §3.1: i = 1..4 at angle (i−1)π/2, i = 5..8 at (2i−9)π/4.
+        // docs/model.md §3.1: i = 1..4 at angle (i−1)π/2, i = 5..8 at (2i−9)π/4.
         for i in 1..Q {
             let ang = if i <= 4 {
                 (i as f64 - 1.0) * std::f64::consts::FRAC_PI_2

@@ -12,7 +12,7 @@ pub trait Forcing: Copy + Send + Sync + 'static {
     /// Short name for reports.
     const NAME: &'static str;
     /// Fraction of F/ρ added to Σ f e/ρ to give the reported (and equilibrium) velocity:
-    /// ½ for Guo (ρu = Σ f_i e_i + F/2, physics.md §1.3 item 4).
+    /// ½ for Guo (ρu = Σ f_i e_i + F/2, docs/model.md §1.3 item 4).
     const VELOCITY_SHIFT: f64;
     /// Source term 𝓕_i added after collision, given the equilibrium velocity u and force F.
     fn source(ux: f64, uy: f64, fx: f64, fy: f64, rates: Rates, out: &mut [f64; Q]);

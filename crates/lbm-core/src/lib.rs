@@ -4,7 +4,7 @@
 //! capillary workspace (the model of Coclite, Pascazio, de Tullio & Decuzzi, J. Fluids Struct.)
 //! and usable on its own.
 //!
-//! * **Lattice**: D2Q9 ([`d2q9`]), numbering of the study (physics.md §3.1).
+//! * **Lattice**: D2Q9 ([`d2q9`]), numbering of the study (docs/model.md §3.1).
 //! * **Collision**: [`Bgk`] and [`Trt`] (magic parameter Λ, default 3/16) behind the
 //!   [`Collision`] trait, monomorphised in the cell loop.
 //! * **Forcing**: [`Guo`] (Hermite form, consistent with TRT's two rates) or [`NoForce`] (no force

@@ -608,7 +608,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     }
 
     /// Deviatoric (viscous) stress at node (i, j) from the non-equilibrium populations
-    /// (physics.md §3.3; Krüger et al. 2017 §6.2):
+    /// (docs/model.md §3.3; Krüger et al. 2017 §6.2):
     /// σ′ = −(1 − ω⁺/2) [Π^neq + ½(F u + u F)], Π^neq = Σ_i (f_i − f_i^eq) e_i e_i,
     /// with ρ, u (force-shifted) from the current populations and force. In Chapman–Enskog
     /// terms σ′ = ρν(∇u + ∇uᵀ).

@@ -1,6 +1,6 @@
 //! Lattice ↔ SI unit conversion: [`UnitConverter`].
 //!
-//! # Mapping (physics.md §2.1)
+//! # Mapping (docs/model.md §2.1)
 //!
 //! The inputs are the physical channel width `H` \[m\], the kinematic viscosity `ν` \[m²/s\], the centre-line
 //! velocity `u_max` \[m/s\], the fluid density `ρ` \[kg/m³\], the number of lattice spacings across the channel
@@ -13,25 +13,25 @@
 //! | `VelocityAndReynolds` | `u_lu`, `Re_sim` | `ν_lu = u_lu N_H / Re_sim`, `τ = 3 ν_lu + ½` |
 //!
 //! Then `Δx = H/N_H`, `Δt = u_lu Δx / u_max` (so the advective time `H/u_max` is `N_H/u_lu` steps exactly) and
-//! the lattice Mach number `Ma = u_lu/c_s = √3 u_lu`. When `Re_sim = Re` this is exactly physics.md §2.1's
+//! the lattice Mach number `Ma = u_lu/c_s = √3 u_lu`. When `Re_sim = Re` this is exactly docs/model.md §2.1's
 //! `Δt = ν_lu Δx²/ν` (the first table row of the tests checks it).
 //!
 //! # Raising the simulated Reynolds number
 //!
-//! At the seed's `Re = 10⁻²` the default scene needs ~10⁷ steps (physics.md §2.1 table). Choosing `Re_sim > Re`
+//! At the study's `Re = 10⁻²` the default scene needs ~10⁷ steps (docs/model.md §2.1 table). Choosing `Re_sim > Re`
 //! keeps the flow in the creeping regime for `Re_sim ≪ 1` while shortening the run by `Re_sim/Re`. The fluid then
 //! carries an *effective* viscosity `ν_eff = u_max H / Re_sim`; the converter keeps the advective time scale exact
 //! and scales every force-like quantity with the **viscous scale** `μ u_max = ρ ν u_max` (physical `ν`), which
 //! leaves fixed, independently of `N_H` and `Re_sim`:
 //!
 //! - the capillary number `Ca = ρ ν u_max / k_s` ([`UnitConverter::membrane_stiffness_from_ca`]);
-//! - the bond stiffness relative to the viscous scale, `σ/(ρ ν u_max) = σ̃ / Re` with the seed's
+//! - the bond stiffness relative to the viscous scale, `σ/(ρ ν u_max) = σ̃ / Re` with the study's
 //!   `σ̃ = σ H/(ρ ν²)` evaluated with the *physical* viscosity ([`UnitConverter::bond_stiffness_from_sigma_tilde`]);
 //! - kinetic rates times `H/u_max` ([`UnitConverter::rate_to_lattice`]).
 //!
 //! The stiffness scale is `C_k = ρ ν u_max / (ρ_lu ν_lu u_lu)` \[N/m per lattice unit\] with `ρ_lu = 1`; force is
-//! `C_k Δx` \[N\], pressure `C_k/Δx` \[Pa\], energy `C_k Δx²` \[J\] (2D quantities in the seed's convention, where
-//! the force unit `ρν²` has units of N, physics.md §1.2). For `Re_sim = Re`, `C_k/Δx = ρ (Δx/Δt)²`, the usual
+//! `C_k Δx` \[N\], pressure `C_k/Δx` \[Pa\], energy `C_k Δx²` \[J\] (2D quantities in the study's convention, where
+//! the force unit `ρν²` has units of N, docs/model.md §1.2). For `Re_sim = Re`, `C_k/Δx = ρ (Δx/Δt)²`, the usual
 //! LBM pressure scale.
 //!
 //! # Limits
@@ -44,7 +44,7 @@
 //!
 //! ```
 //! use lbm_core::units::{LatticeChoice, PhysicalScales, UnitConverter};
-//! // physics.md §2.1, row N_H = 75, τ = 1
+//! // docs/model.md §2.1, row N_H = 75, τ = 1
 //! let conv = UnitConverter::new(PhysicalScales::seed(), 75, LatticeChoice::Tau { tau: 1.0 }).unwrap();
 //! assert!((conv.u_max() - 2.222e-5).abs() < 1e-8);
 //! assert!((conv.dt() - 1.389e-9).abs() < 1e-12);
@@ -118,7 +118,7 @@ pub struct PhysicalScales {
 }
 
 impl PhysicalScales {
-    /// The seed's channel (physics.md §1.1): `H = 7.5 µm`, `ν = 1.2·10⁻⁶ m²/s`, `u_max = 1.6 mm/s`,
+    /// The study's channel (docs/model.md §1.1): `H = 7.5 µm`, `ν = 1.2·10⁻⁶ m²/s`, `u_max = 1.6 mm/s`,
     /// `ρ = 10³ kg/m³`, hence `Re = 10⁻²`.
     pub fn seed() -> Self {
         Self {
@@ -135,7 +135,7 @@ impl PhysicalScales {
     }
 }
 
-/// How the lattice viscosity and velocity are chosen (physics.md §2.1; see the module doc).
+/// How the lattice viscosity and velocity are chosen (docs/model.md §2.1; see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum LatticeChoice {
@@ -160,7 +160,7 @@ pub enum LatticeChoice {
     },
 }
 
-/// Converter between SI quantities and lattice units (`Δx = Δt = 1`, `ρ_0 = 1`), physics.md §2.1.
+/// Converter between SI quantities and lattice units (`Δx = Δt = 1`, `ρ_0 = 1`), docs/model.md §2.1.
 ///
 /// Construct with [`UnitConverter::new`]; all conversion methods are pure and cheap. Methods named
 /// `*_to_lattice` divide by the scale, `*_to_physical` multiply by it.
@@ -402,7 +402,7 @@ impl UnitConverter {
     pub fn force_per_length_to_physical(&self, f: f64) -> f64 {
         self.stiffness_to_physical(f)
     }
-    /// Force: `F_lu = F/(C_k Δx)` (F in N, the seed's 2D convention, physics.md §1.2).
+    /// Force: `F_lu = F/(C_k Δx)` (F in N, the study's 2D convention, docs/model.md §1.2).
     pub fn force_to_lattice(&self, f: f64) -> f64 {
         f / (self.stiffness_scale() * self.dx)
     }
@@ -429,7 +429,7 @@ impl UnitConverter {
 
     // ---------------------------------------------------------------- dimensionless groups
 
-    /// Lattice membrane stiffness for a capillary number: `k_s,lu = ν_lu u_lu / Ca` (physics.md §1.2).
+    /// Lattice membrane stiffness for a capillary number: `k_s,lu = ν_lu u_lu / Ca` (docs/model.md §1.2).
     ///
     /// # Errors
     /// [`UnitsError::NonPositive`] (`name = "ca"`) unless `Ca` is finite and > 0.
@@ -441,14 +441,14 @@ impl UnitConverter {
     pub fn capillary_number(&self, k_s_lattice: f64) -> f64 {
         self.nu * self.u_max / k_s_lattice
     }
-    /// Physical bond stiffness for the seed's `σ̃ = σ H/(ρ ν²)`: `σ = σ̃ ρ ν²/H` \[N/m\]
-    /// (`σ̃ = 1` ⇔ 1.92·10⁻⁴ N/m for the seed, physics.md §1.2).
+    /// Physical bond stiffness for the study's `σ̃ = σ H/(ρ ν²)`: `σ = σ̃ ρ ν²/H` \[N/m\]
+    /// (`σ̃ = 1` ⇔ 1.92·10⁻⁴ N/m for the study, docs/model.md §1.2).
     pub fn bond_stiffness_physical(&self, sigma_tilde: f64) -> f64 {
         let s = &self.scales;
         sigma_tilde * s.phys_rho * s.phys_nu * s.phys_nu / s.phys_length
     }
     /// Lattice bond stiffness for `σ̃` (physical viscosity; module doc): `σ_lu = σ̃ ν_lu u_lu / Re`,
-    /// which is `σ̃ ν_lu²/N_H` when `Re_sim = Re` (physics.md §2.1).
+    /// which is `σ̃ ν_lu²/N_H` when `Re_sim = Re` (docs/model.md §2.1).
     ///
     /// # Errors
     /// [`UnitsError::NonPositive`] (`name = "sigma_tilde"`) unless `σ̃` is finite and > 0.
@@ -456,7 +456,7 @@ impl UnitConverter {
         let st = positive("sigma_tilde", sigma_tilde)?;
         Ok(self.stiffness_to_lattice(self.bond_stiffness_physical(st)))
     }
-    /// The seed's `σ̃ = σ_lu Re / (ν_lu u_lu)` of a lattice bond stiffness (inverse of
+    /// The study's `σ̃ = σ_lu Re / (ν_lu u_lu)` of a lattice bond stiffness (inverse of
     /// [`UnitConverter::bond_stiffness_from_sigma_tilde`]).
     pub fn sigma_tilde(&self, sigma_lattice: f64) -> f64 {
         sigma_lattice * self.physical_reynolds() / (self.nu * self.u_max)
@@ -471,7 +471,7 @@ mod tests {
         ((a - b) / b).abs()
     }
 
-    /// physics.md §2.1 table [derived]: (N_H, τ, u_max,lu, Δx [m], Δt [s], steps to t* = 5, k_s,lu, σ_lu).
+    /// docs/model.md §2.1 table [derived]: (N_H, τ, u_max,lu, Δx [m], Δt [s], steps to t* = 5, k_s,lu, σ_lu).
     /// Values are printed to 3 significant figures, so the tolerance is 0.5 % (half a unit in the last digit
     /// relative to the smallest mantissa, 1.85).
     #[allow(clippy::type_complexity)]
@@ -493,34 +493,34 @@ mod tests {
             let tol = 5e-3;
             assert!(
                 rel(c.u_max(), u) < tol,
-                "N_H={n_h} τ={tau}: u_max,lu {} vs {u} (physics.md §2.1)",
+                "N_H={n_h} τ={tau}: u_max,lu {} vs {u} (docs/model.md §2.1)",
                 c.u_max()
             );
             assert!(
                 rel(c.dx(), dx) < tol,
-                "N_H={n_h}: Δx {} vs {dx} (physics.md §2.1)",
+                "N_H={n_h}: Δx {} vs {dx} (docs/model.md §2.1)",
                 c.dx()
             );
             assert!(
                 rel(c.dt(), dt) < tol,
-                "N_H={n_h} τ={tau}: Δt {} vs {dt} (physics.md §2.1)",
+                "N_H={n_h} τ={tau}: Δt {} vs {dt} (docs/model.md §2.1)",
                 c.dt()
             );
             // steps are printed to 2 significant figures: 5 % tolerance
             let s = c.steps_for_convective_time(5.0);
             assert!(
                 rel(s, steps) < 0.05,
-                "N_H={n_h} τ={tau}: steps {s} vs {steps} (physics.md §2.1)"
+                "N_H={n_h} τ={tau}: steps {s} vs {steps} (docs/model.md §2.1)"
             );
             let k = c.membrane_stiffness_from_ca(1e-3).unwrap();
             assert!(
                 rel(k, ks) < tol,
-                "N_H={n_h} τ={tau}: k_s,lu {k} vs {ks} (physics.md §2.1)"
+                "N_H={n_h} τ={tau}: k_s,lu {k} vs {ks} (docs/model.md §2.1)"
             );
             let sg = c.bond_stiffness_from_sigma_tilde(1.0).unwrap();
             assert!(
                 rel(sg, sigma) < tol,
-                "N_H={n_h} τ={tau}: σ_lu {sg} vs {sigma} (physics.md §2.1)"
+                "N_H={n_h} τ={tau}: σ_lu {sg} vs {sigma} (docs/model.md §2.1)"
             );
             // §2.1 closed forms: Δt = ν_lu Δx²/ν and σ_lu = σ̃ ν_lu²/N_H, exactly (round-off)
             let dt_formula = c.nu() * c.dx() * c.dx() / 1.2e-6;
@@ -541,18 +541,18 @@ mod tests {
     fn seed_si_values_of_physics_md_1_2() {
         let c = UnitConverter::new(PhysicalScales::seed(), 75, LatticeChoice::Tau { tau: 1.0 })
             .unwrap();
-        // k_s = ρνu_max/Ca = 1.92e-3 N/m (physics.md §1.2)
+        // k_s = ρνu_max/Ca = 1.92e-3 N/m (docs/model.md §1.2)
         let ks_lu = c.membrane_stiffness_from_ca(1e-3).unwrap();
         let ks = c.stiffness_to_physical(ks_lu);
         assert!(
             rel(ks, 1.92e-3) < 1e-9,
-            "k_s {ks} N/m vs 1.92e-3 (physics.md §1.2)"
+            "k_s {ks} N/m vs 1.92e-3 (docs/model.md §1.2)"
         );
-        // σ = 1 ⇔ 1.92e-4 N/m (physics.md §1.2)
+        // σ = 1 ⇔ 1.92e-4 N/m (docs/model.md §1.2)
         let s = c.bond_stiffness_physical(1.0);
         assert!(
             rel(s, 1.92e-4) < 1e-9,
-            "σ(σ̃=1) {s} N/m vs 1.92e-4 (physics.md §1.2)"
+            "σ(σ̃=1) {s} N/m vs 1.92e-4 (docs/model.md §1.2)"
         );
         // force unit ρν² = 1.44e-9 N, energy unit ρν²H = 1.08e-14 J
         let f_unit_lu = c.force_to_lattice(1.44e-9);
@@ -561,7 +561,7 @@ mod tests {
             rel(f_unit_lu, f_expected) < 1e-9,
             "ρν² in lu {f_unit_lu} vs ν_lu² {f_expected}"
         );
-        // k_BT(310 K) = 4.28e-21 J = 3.96e-7 energy units ρν²H (physics.md §1.2), 3 s.f.
+        // k_BT(310 K) = 4.28e-21 J = 3.96e-7 energy units ρν²H (docs/model.md §1.2), 3 s.f.
         let kbt_lu = c.energy_to_lattice(4.28e-21);
         let e_unit_lu = c.nu() * c.nu() * 75.0;
         assert!(
@@ -569,14 +569,14 @@ mod tests {
             "k_BT/(ρν²H) {} vs 3.96e-7",
             kbt_lu / e_unit_lu
         );
-        // Poiseuille pressure drop over L = 10H: 20.48 Pa (physics.md §1.2); in lu 8 ν u L/H² with ρ = 1
+        // Poiseuille pressure drop over L = 10H: 20.48 Pa (docs/model.md §1.2); in lu 8 ν u L/H² with ρ = 1
         let dp_lu = 8.0 * c.nu() * c.u_max() * 750.0 / (75.0 * 75.0);
         let dp = c.pressure_to_physical(dp_lu);
         assert!(
             rel(dp, 20.48) < 1e-3,
-            "Poiseuille Δp {dp} Pa vs 20.48 (physics.md §1.2)"
+            "Poiseuille Δp {dp} Pa vs 20.48 (docs/model.md §1.2)"
         );
-        // t* = 5 is 23.4 ms (physics.md §1.2)
+        // t* = 5 is 23.4 ms (docs/model.md §1.2)
         let t = c.time_to_physical(c.steps_for_convective_time(5.0));
         assert!(rel(t, 23.4375e-3) < 1e-9, "t(t*=5) {t} s vs 23.4375e-3");
     }
@@ -606,7 +606,7 @@ mod tests {
                 rel(ca, 1e-3) < 1e-12,
                 "Ca {ca} after Re change, expected 1e-3"
             );
-            // σ̃ (physical viscosity) unchanged, and the ratio k_s/σ stays the SI one (10, physics.md §1.2)
+            // σ̃ (physical viscosity) unchanged, and the ratio k_s/σ stays the SI one (10, docs/model.md §1.2)
             let sg = c.bond_stiffness_from_sigma_tilde(1.0).unwrap();
             assert!(rel(c.sigma_tilde(sg), 1.0) < 1e-12, "σ̃ round trip");
             let ks = c.membrane_stiffness_from_ca(1e-3).unwrap();

@@ -1,5 +1,5 @@
 //! Plane Poiseuille flow: force-driven (periodic) with Zou–He and bounce-back walls, and
-//! pressure-driven with a Zou–He parabolic inlet and pressure outlet (physics.md §9.1).
+//! pressure-driven with a Zou–He parabolic inlet and pressure outlet (docs/model.md §9.1).
 
 mod common;
 use common::force_driven_poiseuille;
@@ -17,13 +17,13 @@ fn zou_he_walls_reproduce_parabola_to_round_off_bgk_and_trt() {
         eprintln!("Zou–He walls, BGK τ={tau}: relative L∞ error {e:.2e}");
         assert!(
             e <= 1e-9,
-            "BGK τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, physics.md §9.1)"
+            "BGK τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, docs/model.md §9.1)"
         );
         let e = force_driven_poiseuille(Trt::with_tau(tau).unwrap(), 21, true, u_max);
         eprintln!("Zou–He walls, TRT τ={tau}: relative L∞ error {e:.2e}");
         assert!(
             e <= 1e-9,
-            "TRT τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, physics.md §9.1)"
+            "TRT τ={tau}: relative L∞ error {e:.3e} > 1e-9 (analytic parabola, docs/model.md §9.1)"
         );
     }
 }
@@ -118,7 +118,7 @@ fn pressure_driven_channel_matches_poiseuille() {
     eprintln!("pressure-driven channel: profile relative L2 error {l2:.3e}");
     assert!(
         l2 < 1e-3,
-        "profile relative L2 error {l2:.3e} ≥ 1e-3 (physics.md §9.1 tolerance A)"
+        "profile relative L2 error {l2:.3e} ≥ 1e-3 (docs/model.md §9.1 tolerance A)"
     );
     // Pressure gradient in the middle half against −8μu_max/H² (μ = ρ₀ν).
     let p_mean = |i: usize| (1..ny - 1).map(|j| s.pressure(i, j)).sum::<f64>() / (ny - 2) as f64;
@@ -153,7 +153,7 @@ fn pressure_driven_channel_matches_poiseuille() {
 
 #[test]
 fn force_driven_stress_profile_matches_mu_du_dy() {
-    // σ'_xy(y) = μ du/dy = 4μu_max(H − 2y)/H², checks the force term of the stress (physics.md §3.3).
+    // σ'_xy(y) = μ du/dy = 4μu_max(H − 2y)/H², checks the force term of the stress (docs/model.md §3.3).
     let (ny, tau, u_max) = (21, 0.9, 1e-3);
     let lat = Lattice::channel(2, ny, true);
     let mut s = Solver::new(lat, Trt::with_tau(tau).unwrap(), Guo).unwrap();

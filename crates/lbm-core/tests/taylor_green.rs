@@ -1,4 +1,4 @@
-//! Taylor–Green vortex decay (physics.md §9.2): viscosity from the decay rate and the observed
+//! Taylor–Green vortex decay (docs/model.md §9.2): viscosity from the decay rate and the observed
 //! order of convergence.
 
 use lbm_core::d2q9::{C, CS2, Q, W, equilibrium};
@@ -87,7 +87,7 @@ fn viscosity_from_decay_matches_tau() {
     );
     assert!(
         rel < 0.005,
-        "ν measured {:.6} vs (τ−½)/3 = {nu:.6}: relative error {rel:.2e} ≥ 0.5% (physics.md §9.2)",
+        "ν measured {:.6} vs (τ−½)/3 = {nu:.6}: relative error {rel:.2e} ≥ 0.5% (docs/model.md §9.2)",
         r.nu_measured
     );
 }
@@ -109,6 +109,6 @@ fn converges_second_order_in_diffusive_scaling() {
     let o2 = (errs[1] / errs[2]).log2();
     assert!(
         o1 >= 1.9 && o2 >= 1.9,
-        "observed orders {o1:.3} (32→64), {o2:.3} (64→128), L2 errors {errs:?}: expected ≥ 1.9 (physics.md §9.2)"
+        "observed orders {o1:.3} (32→64), {o2:.3} (64→128), L2 errors {errs:?}: expected ≥ 1.9 (docs/model.md §9.2)"
     );
 }

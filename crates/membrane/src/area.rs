@@ -1,12 +1,12 @@
-//! Enclosed-area penalty, [`AreaPenalty`] (physics.md §6.1, seed eq. 9).
+//! Enclosed-area penalty, [`AreaPenalty`] (docs/model.md §6.1, study eq. 9).
 //!
-//! With the shoelace area A (physics.md §1.3 item 2) and rest area A₀, each element l (outward unit normal n_l,
+//! With the shoelace area A (docs/model.md §1.3 item 2) and rest area A₀, each element l (outward unit normal n_l,
 //! inward n_l⁻ = −n_l, length l_l) carries F_l = −k_a (1 − A/A₀) p_ref n_l⁻ l_l, split ½/½ to its two vertices.
 //! Since Σ_{l ∋ i} ½ n_l l_l = ∂A/∂x_i for a counter-clockwise chain, the vertex force is
 //! F_i = k_a p_ref (1 − A/A₀) ∂A/∂x_i = −∂E/∂x_i with E = ½ k_a p_ref A₀ (1 − A/A₀)² \[derived\]: an exact
 //! gradient; A < A₀ pushes outward; Σ_l n_l l_l = 0 gives no net force or torque.
 //!
-//! Defaults: k_a = 1 \[seed\], p_ref = c_s² ρ₀ = 1/3 in lattice units [assumption, physics.md §2.1, §10 item 5].
+//! Defaults: k_a = 1 \[study\], p_ref = c_s² ρ₀ = 1/3 in lattice units [assumption, docs/model.md §2.1, §10 item 5].
 
 use crate::error::{Result, positive};
 use crate::force_model::{ForceModel, debug_check};
@@ -17,10 +17,10 @@ use crate::{Pt2, Vec2};
 /// Default reference pressure p_ref = c_s² ρ₀ = 1/3 (lattice units) [assumption: the outlet pressure].
 pub const DEFAULT_P_REF: f64 = 1.0 / 3.0;
 
-/// Default area-penalty constant k_a = 1 [seed, physics.md §1.1].
+/// Default area-penalty constant k_a = 1 [study, docs/model.md §1.1].
 pub const DEFAULT_K_A: f64 = 1.0;
 
-/// The enclosed-area penalty (physics.md §6.1).
+/// The enclosed-area penalty (docs/model.md §6.1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AreaPenalty {
@@ -29,7 +29,7 @@ pub struct AreaPenalty {
 }
 
 impl Default for AreaPenalty {
-    /// k_a = 1 \[seed\], p_ref = 1/3 \[assumption\].
+    /// k_a = 1 \[study\], p_ref = 1/3 \[assumption\].
     fn default() -> Self {
         Self {
             k_a: DEFAULT_K_A,

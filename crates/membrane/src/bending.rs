@@ -2,20 +2,20 @@
 //!
 //! At vertex v with incoming edge e₁ = x_v − x_{v−1} (length l_left) and outgoing edge e₂ = x_{v+1} − x_v
 //! (length l_right), θ_v = atan2(e₁ × e₂, e₁ · e₂) is the signed turning angle (positive at a convex corner of a
-//! counter-clockwise chain) and Δθ = wrap(θ_v − θ₀,v) ∈ (−π, π]. The seed's "angle between the two elements" is
-//! read as this turning angle: with the interior angle (π − θ) the seed's signs would make a bent vertex bend
+//! counter-clockwise chain) and Δθ = wrap(θ_v − θ₀,v) ∈ (−π, π]. The study's "angle between the two elements" is
+//! read as this turning angle: with the interior angle (π − θ) the study's signs would make a bent vertex bend
 //! further, so the turning angle is the only stable reading \[derived\].
 //!
-//! **Study's law** (physics.md §6.1, seed eq. 8 with the typo "l_left t l_right" read as l_left + l_right):
+//! **Study's law** (docs/model.md §6.1, study eq. 8 with the typo "l_left t l_right" read as l_left + l_right):
 //! n_v = (n̂₁ + n̂₂)/|n̂₁ + n̂₂| (outward unit normals of the two edges),
 //! F_{v−1} = k_b Δθ w_left n_v, F_v = −k_b Δθ n_v, F_{v+1} = k_b Δθ w_right n_v, with
 //! [`BendingWeights::Seed`]: w_left = l_left/(l_left + l_right), w_right = l_right/(l_left + l_right).
-//! Here k_b is a force \[force\], not an energy. **This is not the gradient of V = ½ k_b Σ (θ − θ₀)²** (physics.md
+//! Here k_b is a force \[force\], not an energy. **This is not the gradient of V = ½ k_b Σ (θ − θ₀)²** (docs/model.md
 //! §6.1 \[derived\]); it conserves momentum (the three forces sum to zero) but each vertex triple exerts the net
 //! torque τ_v = −k_b Δθ cos(θ_v/2) (l_right − l_left) [derived: t̂₁ × n_v = t̂₂ × n_v = −cos(θ/2) for the
 //! bisector normal], non-zero on chains with unequal edges (tested). The swapped weights,
 //! [`BendingWeights::TorqueFree`] (w_left = l_right/(l_l + l_r), w_right = l_left/(l_l + l_r)), are torque-free
-//! on any chain; they coincide with the seed's when l_left = l_right.
+//! on any chain; they coincide with the study's when l_left = l_right.
 //!
 //! **Exact bending** ([`ExactBending`]): E = ½ k_b Σ_v Δθ_v², with ∂θ_v/∂x_{v−1} = −n̂₁/l_left,
 //! ∂θ_v/∂x_{v+1} = −n̂₂/l_right, ∂θ_v/∂x_v = n̂₁/l_left + n̂₂/l_right, so F_{v−1} = k_b Δθ n̂₁/l_left,
@@ -32,12 +32,12 @@ use crate::{Pt2, Vec2};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum BendingWeights {
-    /// The seed's corrected weights: left neighbour l_left/(l_left + l_right), right l_right/(l_left + l_right).
+    /// The study's corrected weights: left neighbour l_left/(l_left + l_right), right l_right/(l_left + l_right).
     /// Force-conserving; torque-free only where l_left = l_right.
     #[default]
     Seed,
     /// Swapped weights: left l_right/(l_left + l_right), right l_left/(l_left + l_right). Force- and torque-free
-    /// on any chain [derived, physics.md §6.1].
+    /// on any chain [derived, docs/model.md §6.1].
     TorqueFree,
 }
 
@@ -77,7 +77,7 @@ fn angle_energy(k_b: f64, mesh: &Mesh, x: &[Pt2]) -> f64 {
         .sum()
 }
 
-/// The study's vertex bending law (physics.md §6.1). Not an exact energy gradient (see the module doc).
+/// The study's vertex bending law (docs/model.md §6.1). Not an exact energy gradient (see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Bending {
@@ -87,7 +87,7 @@ pub struct Bending {
 
 impl Bending {
     /// The study's law with its own weights ([`BendingWeights::Seed`]); `k_b` is a force \[force\].
-    /// The seed's cells have k_b = 0: then add no bending model at all.
+    /// The study's cells have k_b = 0: then add no bending model at all.
     ///
     /// # Errors
     /// [`crate::MembraneError::NonPositiveParameter`] unless `k_b` is finite and > 0.
@@ -131,7 +131,7 @@ impl ForceModel for Bending {
         "bending (study's law)"
     }
 
-    /// The nominal energy V = ½ k_b Σ Δθ² the seed states; the force is *not* its gradient.
+    /// The nominal energy V = ½ k_b Σ Δθ² the study states; the force is *not* its gradient.
     fn energy(&self, mesh: &Mesh, x: &[Pt2]) -> f64 {
         angle_energy(self.k_b, mesh, x)
     }

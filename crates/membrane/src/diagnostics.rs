@@ -1,13 +1,13 @@
 //! Shape diagnostics of a closed chain: perimeter, area, centroid, stretching ratio δp, Taylor deformation,
 //! inclination, reduced area.
 //!
-//! - δp = (P − P₀)/P₀, the seed's relative perimeter change (physics.md §1.1 "observables").
+//! - δp = (P − P₀)/P₀, the study's relative perimeter change (docs/model.md §1.1 "observables").
 //! - Taylor deformation D = (L − B)/(L + B), with L ≥ B the semi-axes of the ellipse having the same second area
 //!   moments as the polygon: L/B = √(λ₁/λ₂), λ₁ ≥ λ₂ the eigenvalues of the central second-moment tensor
 //!   [[I_xx, I_xy], [I_xy, I_yy]] (for an ellipse x²/a² + y²/b² ≤ 1: I_xx = πa³b/4, I_yy = πab³/4, so D =
 //!   (a − b)/(a + b) exactly).
 //! - Inclination φ = ½ atan2(2 I_xy, I_xx − I_yy) ∈ (−π/2, π/2], angle of the major axis with the x axis.
-//! - Reduced area (swelling ratio) s* = 4πA/P² (physics.md §8.3; 1 for a circle).
+//! - Reduced area (swelling ratio) s* = 4πA/P² (docs/model.md §8.3; 1 for a circle).
 
 use crate::geometry;
 use crate::{Pt2, Vec2};

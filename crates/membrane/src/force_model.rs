@@ -37,13 +37,13 @@ pub trait ForceModel: Send + Sync + std::fmt::Debug {
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Model {
-    /// Edge stretching, physics.md §6.1.
+    /// Edge stretching, docs/model.md §6.1.
     Stretching(Stretching),
-    /// The study's bending law (not an exact gradient), physics.md §6.1.
+    /// The study's bending law (not an exact gradient), docs/model.md §6.1.
     Bending(Bending),
     /// Exact-gradient bending on turning angles.
     ExactBending(ExactBending),
-    /// Enclosed-area penalty, physics.md §6.1.
+    /// Enclosed-area penalty, docs/model.md §6.1.
     AreaPenalty(AreaPenalty),
 }
 

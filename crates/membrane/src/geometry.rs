@@ -1,6 +1,6 @@
 //! Geometry of closed polygonal chains: shoelace area, perimeter, centroid, turning angles, normals, second moments.
 //!
-//! Conventions (shared by the workspace, physics.md §5.1): vertices are counter-clockwise, so the signed shoelace
+//! Conventions (shared by the workspace, docs/model.md §5.1): vertices are counter-clockwise, so the signed shoelace
 //! area is positive; edge `i` joins vertex `i` to vertex `i + 1 mod n`; the outward normal of edge a → b is
 //! (t_y, −t_x) with t = (b − a)/|b − a|. All functions are unit-agnostic (lattice units in the workspace).
 
@@ -31,8 +31,8 @@ pub fn outward_scaled_normal(a: &Pt2, b: &Pt2) -> Vec2 {
     Vec2::new(d.y, -d.x)
 }
 
-/// Signed enclosed area by the shoelace formula, A = ½ Σ_i (x_i y_{i+1} − x_{i+1} y_i) (physics.md §1.3 item 2:
-/// the seed's formula lacks the ½). Positive for counter-clockwise chains. Computed relative to the first vertex
+/// Signed enclosed area by the shoelace formula, A = ½ Σ_i (x_i y_{i+1} − x_{i+1} y_i) (docs/model.md §1.3 item 2:
+/// the study's formula lacks the ½). Positive for counter-clockwise chains. Computed relative to the first vertex
 /// to limit cancellation for chains far from the origin.
 pub fn signed_area(x: &[Pt2]) -> f64 {
     let n = x.len();

@@ -1,6 +1,6 @@
 //! The study's explicit vertex integrator: parameters, stability number and sub-stepping.
 //!
-//! **Update** (physics.md §6.2, seed eqs. 16–18), per fluid step Δt:
+//! **Update** (docs/model.md §6.2, study eqs. 16–18), per fluid step Δt:
 //! x_v(t + Δt) = x_v(t) + u_v Δt + ½ (F_v/m_v) Δt², with u_v the fluid velocity interpolated at the vertex and
 //! F_v the total force (internal models + the caller's external forces); then
 //! ẋ_v(t + Δt) = [1.5 x_v(t + Δt) − 2 x_v(t) + 0.5 x_v(t − Δt)]/Δt (second-order backward formula; on the first
@@ -11,7 +11,7 @@
 //! dx/dt = u + μ F with mobility μ = Δt/(2 m_v) (the vertex velocity does not feed back into the position). With
 //! s sub-steps of δt = Δt/s per fluid step this crate integrates *the same* law, x ← x + u δt + μ F δt with F
 //! re-evaluated every sub-step and μ kept at Δt/(2m_v), so sub-stepping changes stability, not the physics;
-//! s = 1 reproduces the seed's update exactly. External forces and u are held over the sub-steps.
+//! s = 1 reproduces the study's update exactly. External forces and u are held over the sub-steps.
 //!
 //! **Stability number**: linearised about the reference state, one sub-step maps a perturbation by
 //! (I − μ δt H), H the stiffness (Hessian of the elastic energy). It is stable iff μ δt λ_max(H) < 2, so

@@ -2,8 +2,8 @@
 //!
 //! Mechanics of the deformable bodies of the capillary study (Coclite, Pascazio, de Tullio, Decuzzi, arXiv
 //! 2210.06043): red-cell sections and soft particles are closed chains of vertices with edge stretching, vertex
-//! bending and an enclosed-area penalty (physics.md §6.1), advanced by the study's explicit vertex integrator
-//! (physics.md §6.2), plus the study's short-range repulsion between bodies and against a flat wall. No fluid and
+//! bending and an enclosed-area penalty (docs/model.md §6.1), advanced by the study's explicit vertex integrator
+//! (docs/model.md §6.2), plus the study's short-range repulsion between bodies and against a flat wall. No fluid and
 //! no immersed boundary here: a coupling crate interpolates the fluid velocity at the vertices, fills the
 //! external-force buffer and exposes element markers to `ibm-mls`.
 //!
@@ -29,7 +29,7 @@
 //! ## The step
 //! [`Membrane::step`]`(u_fluid)`: per sub-step, clear and recompute the internal forces, then
 //! x ← x + u δt + (Δt/2m_v)(F_int + F_ext) δt; after the sub-steps, ẋ by the second-order backward formula,
-//! x_prev ← x(t), and the external-force buffer is cleared. With one sub-step this is the seed's
+//! x_prev ← x(t), and the external-force buffer is cleared. With one sub-step this is the study's
 //! x(t+Δt) = x + uΔt + ½F/m Δt². The stability number S = λΔt²/(4 m_v s) is computed up front
 //! ([`integrator`]): S ≥ 1 is an error or is sub-stepped automatically, never a silent blow-up.
 //!

@@ -45,7 +45,7 @@ pub struct Membrane {
 
 impl Membrane {
     /// A membrane at rest in its reference shape (x = x_prev = reference, velocities zero, no models yet), with
-    /// body density `density` (lattice units: ρ₀ = 1; the seed's particles 1.1) so m_v = ρ A₀ / n.
+    /// body density `density` (lattice units: ρ₀ = 1; the study's particles 1.1) so m_v = ρ A₀ / n.
     ///
     /// # Errors
     /// [`MembraneError::NonPositiveParameter`] for density, Δt or the vertex mass; parameter errors of
@@ -233,7 +233,7 @@ impl Membrane {
         self.steps
     }
 
-    /// Desired velocity at each element centroid, U^d = ½(ẋ_i + ẋ_{i+1}) [assumption, physics.md §6.2],
+    /// Desired velocity at each element centroid, U^d = ½(ẋ_i + ẋ_{i+1}) [assumption, docs/model.md §6.2],
     /// written into `out` (overwrites).
     ///
     /// # Errors
@@ -295,7 +295,7 @@ impl Membrane {
     }
 
     /// Advances one fluid step Δt with the study's update (see [`crate::integrator`]):
-    /// x ← x + u δt + (Δt/(2m_v)) (F_int + F_ext) δt per sub-step (s sub-steps, δt = Δt/s; s = 1 is the seed's
+    /// x ← x + u δt + (Δt/(2m_v)) (F_int + F_ext) δt per sub-step (s sub-steps, δt = Δt/s; s = 1 is the study's
     /// x + uΔt + ½F/m Δt²), then ẋ = (1.5 x(t+Δt) − 2x(t) + 0.5x(t−Δt))/Δt, then the external-force buffer is
     /// cleared.
     ///

@@ -3,7 +3,7 @@
 //! Vertex `i` is joined to vertex `i + 1 mod n` by edge (element) `i`; vertex `i` carries the turning angle between
 //! edges `i − 1` and `i`. The reference (stress-free) state stores, from a validated counter-clockwise polygon:
 //! rest lengths l₀ᵢ = |x_{i+1} − x_i|, rest turning angles θ₀ᵢ = atan2(e_{i−1} × e_i, e_{i−1} · e_i) (so sharp
-//! corners of a rectangle keep θ₀ = π/2), rest area A₀ (shoelace) and rest perimeter P₀ (physics.md §5.1, §6.1).
+//! corners of a rectangle keep θ₀ = π/2), rest area A₀ (shoelace) and rest perimeter P₀ (docs/model.md §5.1, §6.1).
 
 use crate::error::{MembraneError, Result};
 use crate::geometry::{self, next, prev};
@@ -100,7 +100,7 @@ impl Mesh {
         prev(i, self.len())
     }
 
-    /// Centroids of the elements (markers of the IBM, physics.md §5.1), ½(x_i + x_{i+1}), written into `out`
+    /// Centroids of the elements (markers of the IBM, docs/model.md §5.1), ½(x_i + x_{i+1}), written into `out`
     /// (overwrites; `out.len()` must equal n, checked in debug builds).
     pub fn element_centroids_into(&self, x: &[Pt2], out: &mut [Pt2]) {
         debug_assert_eq!(x.len(), self.len());
@@ -121,7 +121,7 @@ impl Mesh {
         }
     }
 
-    /// Splits per-element forces ½/½ onto the element's two vertices (physics.md §5.1), adding into `f`.
+    /// Splits per-element forces ½/½ onto the element's two vertices (docs/model.md §5.1), adding into `f`.
     pub fn accumulate_element_forces(&self, element_forces: &[Vec2], f: &mut [Vec2]) {
         debug_assert_eq!(element_forces.len(), self.len());
         debug_assert_eq!(f.len(), self.len());

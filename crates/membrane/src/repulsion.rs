@@ -1,10 +1,10 @@
 //! Short-range repulsion between vertices of different bodies, and between a body and a flat wall.
 //!
-//! **Law** (physics.md §6.1, seed): for two vertices at distance d (lattice units),
+//! **Law** (docs/model.md §6.1, study): for two vertices at distance d (lattice units),
 //! |F| = C √(Δx / d⁵), C = 10⁻⁴/(8√2) ([`SEED_REPULSION_STRENGTH`]), directed along the separation so that it
-//! pushes the vertices apart (F on vertex 1 = |F| (x₁ − x₂)/d, equal and opposite on vertex 2). The seed's
+//! pushes the vertices apart (F on vertex 1 = |F| (x₁ − x₂)/d, equal and opposite on vertex 2). The study's
 //! "n₁⁻" is read as this separation direction \[assumption\]. It acts only for d < d_c, the cut-off, which the
-//! seed does not state: default d_c = 2Δx [assumption, physics.md §6.1 "minimum allowed distance Δx"]. The
+//! study does not state: default d_c = 2Δx [assumption, docs/model.md §6.1 "minimum allowed distance Δx"]. The
 //! truncation is [`Truncation::Hard`] by default (the literal law up to d_c, zero beyond); the energy is shifted
 //! to vanish at d_c, E(d) = (2/3) C √Δx (d^{−3/2} − d_c^{−3/2}). [`Truncation::ForceShifted`] subtracts F(d_c)
 //! so the force is continuous.
@@ -20,10 +20,10 @@
 use crate::error::{MembraneError, Result, positive};
 use crate::{Pt2, Vec2};
 
-/// The seed's repulsion strength C = 10⁻⁴/(8√2) in lattice units (physics.md §6.1).
+/// The study's repulsion strength C = 10⁻⁴/(8√2) in lattice units (docs/model.md §6.1).
 pub const SEED_REPULSION_STRENGTH: f64 = 1e-4 / (8.0 * std::f64::consts::SQRT_2);
 
-/// Default cut-off d_c = 2Δx [assumption, physics.md §6.1, §10 item 5].
+/// Default cut-off d_c = 2Δx [assumption, docs/model.md §6.1, §10 item 5].
 pub const DEFAULT_CUTOFF: f64 = 2.0;
 
 /// Distance (in units of Δx) below which two vertices, or a vertex and a wall, count as touching: an error.

@@ -12,13 +12,13 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// Largest vertex count a builder will produce (guards against a spacing typo exhausting memory).
 pub const MAX_VERTICES: usize = 10_000_000;
 
-/// Pozrikidis' α = 1.3858189 (physics.md §8.1): the half-width is aα, a the equal-volume sphere radius.
+/// Pozrikidis' α = 1.3858189 (docs/model.md §8.1): the half-width is aα, a the equal-volume sphere radius.
 pub const POZRIKIDIS_ALPHA: f64 = 1.385_818_9;
 
-/// The seed's stated swelling ratio of its red cell, 0.481 (physics.md §8.3), not reached by the literal form.
+/// The study's stated swelling ratio of its red cell, 0.481 (docs/model.md §8.3), not reached by the literal form.
 pub const SEED_REDUCED_AREA: f64 = 0.481;
 
-/// Coefficients (c₀, c₂, c₄) of the Evans–Fung thickness profile in Pozrikidis' form (physics.md §8.1).
+/// Coefficients (c₀, c₂, c₄) of the Evans–Fung thickness profile in Pozrikidis' form (docs/model.md §8.1).
 pub const BICONCAVE_COEFFICIENTS: [f64; 3] = [0.207, 2.003, -1.123];
 
 fn vertex_count(perimeter: f64, spacing: f64) -> Result<usize> {
@@ -164,18 +164,18 @@ pub fn ellipse(center: Pt2, a: f64, b: f64, spacing: f64) -> Result<Vec<Pt2>> {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum BiconcaveThickness {
-    /// The literal Pozrikidis form (physics.md §8.1): reduced area 0.4610.
+    /// The literal Pozrikidis form (docs/model.md §8.1): reduced area 0.4610.
     #[default]
     Pozrikidis,
     /// The thickness (y amplitude) multiplied by the given factor.
     Scaled(f64),
     /// The thickness rescaled so that the smooth curve has this reduced area 4πA/P² (solved by bisection);
-    /// `ReducedArea(SEED_REDUCED_AREA)` gives the seed's stated 0.481 (factor ≈ 1.109, physics.md §8.3).
+    /// `ReducedArea(SEED_REDUCED_AREA)` gives the study's stated 0.481 (factor ≈ 1.109, docs/model.md §8.3).
     ReducedArea(f64),
 }
 
 /// Point of the biconcave curve of half-width `r`, thickness factor `scale`, at parameter χ:
-/// x = r sin χ, y = (r/2) scale (0.207 + 2.003 sin²χ − 1.123 sin⁴χ) cos χ (physics.md §8.1, with aα = r).
+/// x = r sin χ, y = (r/2) scale (0.207 + 2.003 sin²χ − 1.123 sin⁴χ) cos χ (docs/model.md §8.1, with aα = r).
 pub fn biconcave_point(r: f64, scale: f64, chi: f64) -> Pt2 {
     let s = chi.sin();
     let s2 = s * s;
@@ -226,10 +226,10 @@ pub fn biconcave_scale_for_reduced_area(target: f64) -> Result<f64> {
     Ok(0.5 * (lo + hi))
 }
 
-/// Biconcave red-cell section (Pozrikidis 2003 form, physics.md §8) of half-width `half_width` (= aα; the seed's
+/// Biconcave red-cell section (Pozrikidis 2003 form, docs/model.md §8) of half-width `half_width` (= aα; the study's
 /// cell 3.5 μm) about `center`, long axis along x, equal arc-length vertices.
 ///
-/// Geometry of the literal form for half-width R [physics.md §8.2]: A = 0.891231 R², P = 4.928845 R, reduced
+/// Geometry of the literal form for half-width R [docs/model.md §8.2]: A = 0.891231 R², P = 4.928845 R, reduced
 /// area 4πA/P² = 0.4610, dimple thickness 0.207 R, maximum thickness 2 × 0.32809 R at x = ±0.700 R.
 ///
 /// # Errors
@@ -256,8 +256,8 @@ pub fn biconcave(
     )
 }
 
-/// The seed's rectangular particle: length `b` (along x) and height `h` (along y) centred on `center`
-/// (the seed's h/b = 0.25–1, b = 2 μm; any positive sizes accepted). Each side is divided into
+/// The study's rectangular particle: length `b` (along x) and height `h` (along y) centred on `center`
+/// (the study's h/b = 0.25–1, b = 2 μm; any positive sizes accepted). Each side is divided into
 /// max(1, round(side/spacing)) equal edges; the four corners are vertices, vertex 0 is the bottom-left corner,
 /// so the rest turning angles keep π/2 at the corners and 0 elsewhere. Polygon-exact: P = 2(b + h), A = b h.
 ///

@@ -1,7 +1,7 @@
-//! Edge stretching, [`Stretching`] (physics.md §6.1, seed eq. 7).
+//! Edge stretching, [`Stretching`] (docs/model.md §6.1, study eq. 7).
 //!
 //! Per edge i (vertices a = i, b = i + 1), with l = |x_b − x_a|, t = (x_b − x_a)/l:
-//! E_i = ½ k_e,i (l − l₀)², F_a = +k_e,i (l − l₀) t, F_b = −F_a, i.e. F_1 = −k_s (l − l₀) r_12/l of the seed.
+//! E_i = ½ k_e,i (l − l₀)², F_a = +k_e,i (l − l₀) t, F_b = −F_a, i.e. F_1 = −k_s (l − l₀) r_12/l of the study.
 //! The per-edge spring constant k_e,i depends on the [`StiffnessConvention`]. Exact gradient, no net force or
 //! torque, invariant under rigid motions (tested).
 
@@ -16,7 +16,7 @@ use crate::{Pt2, Vec2};
 /// - [`StiffnessConvention::Literal`] (default, the study's law as printed): k_e = k_s for every edge. The
 ///   membrane tension is T = k_s (l − l₀) = (k_s l₀) ε, so the effective continuum tension modulus is k_s l₀:
 ///   under marker refinement at fixed k_s the membrane gets softer. To converge, scale k_s ∝ 1/l₀ (keep k_s l₀
-///   fixed). In lattice units with l₀ = 1 Δx this is the seed's reading k_s = ρνu_max/Ca (physics.md §1.2).
+///   fixed). In lattice units with l₀ = 1 Δx this is the study's reading k_s = ρνu_max/Ca (docs/model.md §1.2).
 /// - [`StiffnessConvention::TensionModulus`]: `k_s` is a continuum tension modulus K_s [force/length], and
 ///   k_e,i = K_s / l₀,i, so E = ½ K_s Σ (l − l₀)²/l₀ → ½ K_s ∮ ε² ds: results converge under refinement at
 ///   fixed K_s. Both conventions coincide when every l₀ = 1 (one lattice spacing).
@@ -30,7 +30,7 @@ pub enum StiffnessConvention {
     TensionModulus,
 }
 
-/// Edge stretching springs (physics.md §6.1).
+/// Edge stretching springs (docs/model.md §6.1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Stretching {
@@ -40,7 +40,7 @@ pub struct Stretching {
 
 impl Stretching {
     /// Stretching with stiffness `k_s` under the [`StiffnessConvention::Literal`] convention (the study's law).
-    /// In lattice units k_s = ν u_max / Ca (physics.md §1.2, §2.1).
+    /// In lattice units k_s = ν u_max / Ca (docs/model.md §1.2, §2.1).
     ///
     /// # Errors
     /// [`crate::MembraneError::NonPositiveParameter`] if `k_s` is not finite and > 0.

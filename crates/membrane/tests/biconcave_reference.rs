@@ -1,4 +1,4 @@
-//! Forces about a non-convex stress-free reference: the biconcave section (physics.md §8), whose dimples carry
+//! Forces about a non-convex stress-free reference: the biconcave section (docs/model.md §8), whose dimples carry
 //! negative rest turning angles. The study's cells bend (if at all) about this reference curvature, so every
 //! model must vanish there and the exact bending law must stay −∇E on perturbed biconcave chains.
 

@@ -1,4 +1,4 @@
-//! Shape builders and diagnostics against analytic and published geometry (physics.md §8, polygon formulas).
+//! Shape builders and diagnostics against analytic and published geometry (docs/model.md §8, polygon formulas).
 
 mod common;
 
@@ -27,11 +27,11 @@ fn biconcave_area_perimeter_reduced_area_match_physics_8_2() {
     let s = diagnostics::reduced_area(&x);
     assert!(
         (a - 0.8912).abs() < 5e-4,
-        "biconcave area {a} R^2 vs 0.8912 R^2 ± 5e-4 (physics.md §8.2)"
+        "biconcave area {a} R^2 vs 0.8912 R^2 ± 5e-4 (docs/model.md §8.2)"
     );
     assert!(
         (p - 4.9288).abs() < 5e-4,
-        "biconcave perimeter {p} R vs 4.9288 R ± 5e-4 (physics.md §8.2)"
+        "biconcave perimeter {p} R vs 4.9288 R ± 5e-4 (docs/model.md §8.2)"
     );
     eprintln!(
         "biconcave n = {}: A = {a:.6} R^2, P = {p:.6} R, s* = {s:.6}",
@@ -39,13 +39,13 @@ fn biconcave_area_perimeter_reduced_area_match_physics_8_2() {
     );
     assert!(
         (s - 0.4610).abs() < 1e-3,
-        "biconcave reduced area {s} vs 0.4610 ± 0.001 (physics.md §8.2)"
+        "biconcave reduced area {s} vs 0.4610 ± 0.001 (docs/model.md §8.2)"
     );
     // The smooth curve's value (20,000-vertex polygon), to the table's 4 digits.
     let smooth = shapes::biconcave_reduced_area(1.0);
     assert!(
         (smooth - 0.4610).abs() < 5e-5,
-        "smooth-curve reduced area {smooth} vs 0.4610 (physics.md §8.2)"
+        "smooth-curve reduced area {smooth} vs 0.4610 (docs/model.md §8.2)"
     );
     // Vertex spacing is controlled: all edges within 1% of the requested 0.5.
     let (lo, hi) = edge_range(&x);
@@ -64,7 +64,7 @@ fn biconcave_area_perimeter_reduced_area_match_physics_8_2() {
 
 #[test]
 fn biconcave_thickness_profile_matches_physics_8_2() {
-    // Dimple (centre) thickness 0.207 R; maximum thickness 2 × 0.32809 R at x = ±0.700 R (physics.md §8.2).
+    // Dimple (centre) thickness 0.207 R; maximum thickness 2 × 0.32809 R at x = ±0.700 R (docs/model.md §8.2).
     let top = shapes::biconcave_point(1.0, 1.0, 0.0);
     let bottom = shapes::biconcave_point(1.0, 1.0, PI);
     assert!(
@@ -83,7 +83,7 @@ fn biconcave_thickness_profile_matches_physics_8_2() {
     }
     assert!(
         (best_y - 0.32809).abs() < 2e-5,
-        "max half-thickness {best_y} vs 0.32809 R (physics.md §8.2)"
+        "max half-thickness {best_y} vs 0.32809 R (docs/model.md §8.2)"
     );
     assert!(
         (best_x.abs() - 0.700).abs() < 1e-3,
@@ -94,15 +94,15 @@ fn biconcave_thickness_profile_matches_physics_8_2() {
 
 #[test]
 fn biconcave_rescaled_to_seed_reduced_area() {
-    // physics.md §8.3: reaching 0.481 needs the y amplitude × 1.109 (prefactor 0.5546).
+    // docs/model.md §8.3: reaching 0.481 needs the y amplitude × 1.109 (prefactor 0.5546).
     let scale = shapes::biconcave_scale_for_reduced_area(SEED_REDUCED_AREA).unwrap();
     assert!(
         (scale - 1.109).abs() < 1e-3,
-        "thickness factor {scale} vs 1.109 ± 0.001 (physics.md §8.3)"
+        "thickness factor {scale} vs 1.109 ± 0.001 (docs/model.md §8.3)"
     );
     assert!(
         (0.5 * scale - 0.5546).abs() < 5e-4,
-        "prefactor {} vs 0.5546 (physics.md §8.3)",
+        "prefactor {} vs 0.5546 (docs/model.md §8.3)",
         0.5 * scale
     );
     let x = shapes::biconcave(

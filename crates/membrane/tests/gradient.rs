@@ -1,6 +1,6 @@
-//! Property tests of the force models (physics.md §6.1, §9.4): force = −∇E by central differences for the exact
+//! Property tests of the force models (docs/model.md §6.1, §9.4): force = −∇E by central differences for the exact
 //! models; zero net force and torque; invariance under rigid motions. The study's bending law, which is not an
-//! exact gradient (physics.md §6.1 [derived]), is tested for what it satisfies: force balance, its derived torque,
+//! exact gradient (docs/model.md §6.1 [derived]), is tested for what it satisfies: force balance, its derived torque,
 //! zero torque with the swapped weights, rigid-motion invariance, and a non-symmetric Jacobian.
 
 mod common;
@@ -89,8 +89,8 @@ proptest! {
         let f = forces(&m, &c.mesh, &c.x);
         let (sf, tq, scale) = net(&c.x, &f);
         let fsum: f64 = f.iter().map(|v| v.norm()).sum();
-        prop_assert!(sf.norm() <= 1e-12 * fsum + 1e-300, "{}: net force {sf:?} (should vanish, physics.md §9.4)", m.name());
-        prop_assert!(tq.abs() <= 1e-11 * scale + 1e-300, "{}: net torque {tq:e}, scale {scale:e} (should vanish, physics.md §9.4)", m.name());
+        prop_assert!(sf.norm() <= 1e-12 * fsum + 1e-300, "{}: net force {sf:?} (should vanish, docs/model.md §9.4)", m.name());
+        prop_assert!(tq.abs() <= 1e-11 * scale + 1e-300, "{}: net torque {tq:e}, scale {scale:e} (should vanish, docs/model.md §9.4)", m.name());
     }
 
     #[test]
@@ -109,7 +109,7 @@ proptest! {
 
     #[test]
     fn study_bending_balances_forces_and_has_the_derived_torque(c in case(), k_b in 1e-3f64..1.0) {
-        // Seed weights: Σ F = 0, and net torque = Σ_v −k_b Δθ_v cos(θ_v/2)(l_right − l_left) [derived, see bending.rs].
+        // The study's weights: Σ F = 0, and net torque = Σ_v −k_b Δθ_v cos(θ_v/2)(l_right − l_left) [derived, see bending.rs].
         let m = Bending::new(k_b).unwrap();
         let f = forces(&m, &c.mesh, &c.x);
         let (sf, tq, scale) = net(&c.x, &f);
@@ -244,7 +244,7 @@ fn asymmetry(j: &[Vec<f64>]) -> f64 {
 #[test]
 fn study_bending_is_not_a_gradient_exact_bending_is() {
     // A gradient field has a symmetric Jacobian (∂F_i/∂x_j = −∂²E/∂x_i∂x_j). On a chain with unequal edges the
-    // study's law does not: physics.md §6.1 [derived] "force-conserving but not −∇V".
+    // study's law does not: docs/model.md §6.1 [derived] "force-conserving but not −∇V".
     let reference: Vec<Pt2> = vec![
         Pt2::new(0.0, 0.0),
         Pt2::new(2.0, 0.0),
@@ -264,7 +264,7 @@ fn study_bending_is_not_a_gradient_exact_bending_is() {
     let a_study = asymmetry(&jacobian(&study, &mesh, &x, 1e-6));
     assert!(
         a_study > 0.05,
-        "study bending Jacobian asymmetry {a_study:e} should be O(1) (not a gradient, physics.md §6.1)"
+        "study bending Jacobian asymmetry {a_study:e} should be O(1) (not a gradient, docs/model.md §6.1)"
     );
     let exact = ExactBending::new(0.5).unwrap();
     let a_exact = asymmetry(&jacobian(&exact, &mesh, &x, 1e-6));
@@ -290,7 +290,7 @@ fn study_bending_seed_weights_torque_free_on_equal_edges_and_zero_at_rest() {
     assert!(scale > 1e-3, "the test chain must be loaded");
     assert!(
         sf.norm() < 1e-14 && tq.abs() < 1e-12 * scale,
-        "seed weights on equal edges: force {sf:?}, torque {tq:e}"
+        "the study's weights on equal edges: force {sf:?}, torque {tq:e}"
     );
     let f0 = forces(&m, &mesh, &reference);
     assert!(

@@ -1,4 +1,4 @@
-//! The vertex integrator's contract (physics.md §6.2): analytic trajectories, the backward velocity formula,
+//! The vertex integrator's contract (docs/model.md §6.2): analytic trajectories, the backward velocity formula,
 //! vertex mass, sub-stepping consistency, buffer lifetimes and input errors.
 
 mod common;
@@ -27,7 +27,7 @@ fn vertex_mass_is_density_times_area_over_n() {
     let expected = 1.1 * m.mesh().rest_area() / 40.0;
     assert!(
         (m.vertex_mass() - expected).abs() < 1e-15 * expected,
-        "m_v = rho A0 / n (physics.md §6.2)"
+        "m_v = rho A0 / n (docs/model.md §6.2)"
     );
 }
 
@@ -55,7 +55,7 @@ fn constant_fluid_velocity_advects_exactly() {
 
 #[test]
 fn constant_force_gives_half_f_over_m_dt2_per_step_for_any_substeps() {
-    // No models; F re-applied each step: x_n = x0 + n (½ F/m Δt²), v = ½ F/m Δt (seed eq. 17), also with
+    // No models; F re-applied each step: x_n = x0 + n (½ F/m Δt²), v = ½ F/m Δt (study eq. 17), also with
     // sub-steps (same first-order law, see integrator.rs).
     let f = Vec2::new(3e-3, 1e-3);
     for substeps in [1, 3] {

@@ -1,4 +1,4 @@
-//! Relaxation without fluid (physics.md §9.4): with u = 0 the study's update is a damped (overdamped,
+//! Relaxation without fluid (docs/model.md §9.4): with u = 0 the study's update is a damped (overdamped,
 //! first-order) relaxation x ← x + (Δt²/2m) F, so a deformed cell must return to its stress-free shape, and
 //! with k_a = 1 the area must stay close to A₀ while the cell is held deformed.
 //!
@@ -72,7 +72,7 @@ fn relax(m: &mut Membrane, steps: usize) -> f64 {
 
 #[test]
 fn stretched_circle_returns_to_rest_shape() {
-    // Uniform 20% dilation, no bending (the seed's cells have k_b = 0).
+    // Uniform 20% dilation, no bending (the study's cells have k_b = 0).
     let mut m = cell(None);
     let x: Vec<Pt2> = m
         .positions()
@@ -156,7 +156,7 @@ fn sheared_circle_returns_to_rest_shape_with_area_held() {
         "Taylor deformation {:e} after relaxation (tolerance 1e-5)",
         e.taylor
     );
-    // Area stays within 0.1% throughout (k_a = 1 "conserves the enclosed area", physics.md §9.4).
+    // Area stays within 0.1% throughout (k_a = 1 "conserves the enclosed area", docs/model.md §9.4).
     assert!(
         worst_area < 1e-3,
         "area deviation up to {worst_area:e} while relaxing (tolerance 1e-3)"

@@ -1,4 +1,4 @@
-//! The study's repulsion law (physics.md §6.1) for pairs and a flat wall: values, direction, cut-off,
+//! The study's repulsion law (docs/model.md §6.1) for pairs and a flat wall: values, direction, cut-off,
 //! errors, scratch reuse, and that the binned search visits only nearby pairs.
 
 use membrane::repulsion::{
@@ -40,7 +40,7 @@ fn pair_force_follows_the_seed_law_and_cuts_off() {
         );
         assert_eq!(rep.pairs, usize::from(d < 2.0));
     }
-    // At d = 1 Δx the force is exactly the seed constant C = 8.84e-6.
+    // At d = 1 Δx the force is exactly the study's constant C = 8.84e-6.
     assert!((params.force_magnitude(1.0) - 8.838834764831844e-6).abs() < 1e-20);
     // Force-shifted truncation: continuous at the cut-off.
     let shifted = RepulsionParams {
@@ -183,7 +183,7 @@ fn search_reuses_scratch_and_handles_sparse_and_distant_bodies() {
 
 #[test]
 fn untruncated_force_is_the_law_beyond_the_cut_off_and_the_shift_of_the_shifted_one() {
-    // C √(Δx/d⁵) (physics.md §6.1), evaluated from the formula; d_c = Δx/40 as the particle–wall contact at N_H = 30.
+    // C √(Δx/d⁵) (docs/model.md §6.1), evaluated from the formula; d_c = Δx/40 as the particle–wall contact at N_H = 30.
     let c = SEED_REPULSION_STRENGTH;
     let p = RepulsionParams {
         cutoff: 0.025,

@@ -83,7 +83,7 @@ pub enum BodyKind {
     #[default]
     Free,
     /// Kinematic, immobile: `v = 0`, `ω = 0`, pose constant; loads are still accumulated and reported (drag
-    /// measurement) and cleared. The study's `σ = ∞` particle fixed on the wall (physics.md §7.2).
+    /// measurement) and cleared. The study's `σ = ∞` particle fixed on the wall (docs/model.md §7.2).
     Fixed,
     /// Kinematic, with an analytic [`Trajectory`] evaluated at the body time (validation cases); loads reported and
     /// cleared, not integrated.
@@ -121,7 +121,7 @@ pub struct RigidBody2Builder {
 
 impl RigidBody2Builder {
     /// Body density `ρ_p` \[mass/length², per unit depth\]; default 1.0 (= `ρ₀` in lattice units, neutrally
-    /// buoyant). The study's particles use `ρ_P/ρ = 1.1` (physics.md §1.1).
+    /// buoyant). The study's particles use `ρ_P/ρ = 1.1` (docs/model.md §1.1).
     pub fn density(mut self, density: f64) -> Self {
         self.density = density;
         self
@@ -166,7 +166,7 @@ impl RigidBody2Builder {
         self.integrator = integrator;
         self
     }
-    /// Time level of the loads in BDF2; default [`LoadExtrapolation::None`] (seed eq. 19 as printed).
+    /// Time level of the loads in BDF2; default [`LoadExtrapolation::None`] (study eq. 19 as printed).
     pub fn load_extrapolation(mut self, extrapolation: LoadExtrapolation) -> Self {
         self.extrapolation = extrapolation;
         self
@@ -520,7 +520,7 @@ impl RigidBody2 {
     pub fn marker_positions(&self) -> &[Pt2] {
         self.markers.positions()
     }
-    /// World marker velocities `v + ω × r`: the desired velocity `U^d` of direct forcing (physics.md §6.3).
+    /// World marker velocities `v + ω × r`: the desired velocity `U^d` of direct forcing (docs/model.md §6.3).
     pub fn marker_velocities(&self) -> &[Vec2] {
         self.markers.velocities()
     }
@@ -809,7 +809,7 @@ impl RigidBody2 {
     /// bodies are moved; fixed and prescribed bodies follow their own kinematics and return `None`.
     ///
     /// Why a constraint and not a repulsive force: a stiff contact force integrated explicitly is stable only
-    /// while `k Δt²/m < 4`; the seed's repulsion `C (Δx/d)^{5/2}` (physics.md §6.1) has a stiffness
+    /// while `k Δt²/m < 4`; the study's repulsion `C (Δx/d)^{5/2}` (docs/model.md §6.1) has a stiffness
     /// `5F/(2d)` that exceeds that bound for a 2 µm particle a few nanometres from the wall, so the body
     /// oscillates into the wall instead of resting on it. The constraint has no stiffness to resolve. The
     /// translation is along the normal only, so a body touching with one corner is lifted rather than tilted

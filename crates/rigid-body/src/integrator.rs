@@ -4,16 +4,16 @@
 //! With `a = (F_x/m, F_y/m, M/I)` the accelerations from the accumulated loads (effective mass and inertia, see
 //! [`InternalFluid`]) and `Δt` the step:
 //!
-//! * [`Integrator::Bdf2`] (default; physics.md §6.3, seed eqs. 19–20):
+//! * [`Integrator::Bdf2`] (default; docs/model.md §6.3, study eqs. 19–20):
 //!   `v^{n+1} = (2/3)[2v^n − ½v^{n−1} + a* Δt]` and the matching position form
-//!   `q^{n+1} = (2/3)[2q^n − ½q^{n−1} + v^{n+1} Δt]` \[assumption, physics.md §6.3: the seed states only the
+//!   `q^{n+1} = (2/3)[2q^n − ½q^{n−1} + v^{n+1} Δt]` \[assumption, docs/model.md §6.3: the study states only the
 //!   velocity update\]. Both are the second-order backward differentiation formula; the position update uses the
 //!   velocity just computed, so the pair is explicit once `a*` is known.
 //! * [`Integrator::SymplecticEuler`] (first order, for comparison): `v^{n+1} = v^n + a Δt`,
 //!   `q^{n+1} = q^n + v^{n+1} Δt`.
 //!
 //! # Which time level the load belongs to: [`LoadExtrapolation`]
-//! The seed's `u̇(t)` is the acceleration at the *new* time level: in the coupled step the fluid is advanced first and
+//! The study's `u̇(t)` is the acceleration at the *new* time level: in the coupled step the fluid is advanced first and
 //! its stresses at `t` give the load. [`LoadExtrapolation::None`] (default) takes the accumulated load as that
 //! new-level value: `a* = a`. When the load was evaluated at the *old* level (a force that depends on the body's own
 //! current state, e.g. a spring or a bond), `a* = a` makes the BDF2 update only first-order accurate for time-varying
@@ -35,7 +35,7 @@ use crate::error::{Result, RigidBodyError, positive};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Integrator {
-    /// Second-order BDF update of physics.md §6.3 with a BDF1 start-up (module doc).
+    /// Second-order BDF update of docs/model.md §6.3 with a BDF1 start-up (module doc).
     #[default]
     Bdf2,
     /// First-order symplectic (semi-implicit) Euler, for comparison and order tests.
@@ -47,7 +47,7 @@ pub enum Integrator {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum LoadExtrapolation {
-    /// The load is the new-level value `u̇(t)` of seed eq. 19: `a* = a`.
+    /// The load is the new-level value `u̇(t)` of study eq. 19: `a* = a`.
     #[default]
     None,
     /// The load is an old-level value, extrapolated linearly: `a* = 2a^n − a^{n−1}` (second order for
@@ -58,7 +58,7 @@ pub enum LoadExtrapolation {
 /// Whether the accumulated loads already include the inertia of the fluid inside the body.
 ///
 /// In an immersed-boundary method the body interior is filled with fluid. If the load on the body is the force on
-/// its *outer surface* (stresses probed outside, physics.md §5.6, or the direct-forcing reaction plus the measured
+/// its *outer surface* (stresses probed outside, docs/model.md §5.6, or the direct-forcing reaction plus the measured
 /// rate of change of the internal fluid momentum, see [`InternalMomentumRate`]), the body moves with its true mass:
 /// [`InternalFluid::Excluded`]. If the load is only the direct-forcing reaction `−Σ_l F_l`, the internal fluid's
 /// momentum change is missing; the "rigid-body approximation" assumes the internal fluid moves rigidly with the

@@ -2,7 +2,7 @@
 //!
 //! Rigid particles of the capillary study (Coclite et al., arXiv 2210.06043): carriers with Ca = 0 move as rigid
 //! bodies under the hydrodynamic, contact and bond loads on their boundary, advanced with the second-order update
-//! of physics.md §6.3; the `σ = ∞` particle is fixed. This crate owns the rigid dynamics alone: it has no
+//! of docs/model.md §6.3; the `σ = ∞` particle is fixed. This crate owns the rigid dynamics alone: it has no
 //! dependency on the fluid or IBM crates. It exposes marker positions, weights and desired velocities as slices,
 //! which a one-step adapter in `capillary-cases` hands to `ibm_mls::LagrangianBody`.
 //!
@@ -15,7 +15,7 @@
 //! * [`body`] — [`RigidBody2`] with [`BodyKind`] (free, fixed, prescribed [`Trajectory`]), pose, velocities, load
 //!   accumulators (force and torque about the centroid) and the integrator history; [`RigidBody2Builder`];
 //!   the half-space contact constraint and its [`HalfSpaceContact`] report.
-//! * [`integrator`] — [`Integrator`] (BDF2 of the seed, symplectic Euler for comparison), the load time level
+//! * [`integrator`] — [`Integrator`] (BDF2 of the study, symplectic Euler for comparison), the load time level
 //!   [`LoadExtrapolation`], the internal-fluid treatment [`InternalFluid`] and [`InternalMomentumRate`].
 //! * [`error`] — [`RigidBodyError`]: non-positive mass or inertia, degenerate shape, non-finite loads, bad
 //!   parameters, length mismatches, non-finite updates. Bad input never panics and never yields NaN.
@@ -40,12 +40,12 @@
 //! Any consistent unit system; in the workspace, lattice units (Δx = Δt = 1, ρ₀ = 1). Everything is per unit depth:
 //! mass = density × area, inertia = density × `∫ r² dA`, forces are forces per unit depth. Angles in radians,
 //! counter-clockwise positive; the angle is not wrapped. Boundary chains are counter-clockwise, element `l` joins
-//! vertex `l` to `l + 1`, its outward normal is `(t_y, −t_x)` (physics.md §5.1). [`Vec2`], [`Pt2`], [`Iso2`] are the
+//! vertex `l` to `l + 1`, its outward normal is `(t_y, −t_x)` (docs/model.md §5.1). [`Vec2`], [`Pt2`], [`Iso2`] are the
 //! workspace's nalgebra aliases.
 //!
-//! ## Choices exposed as parameters (physics.md §10)
-//! * Position/angle update form: the BDF2 analogue of the seed's velocity update \[assumption, §6.3\].
-//! * Load time level: [`LoadExtrapolation::None`] (the seed's `u̇(t)` is the new-level load; default) or
+//! ## Choices exposed as parameters (docs/model.md §10)
+//! * Position/angle update form: the BDF2 analogue of the study's velocity update \[assumption, §6.3\].
+//! * Load time level: [`LoadExtrapolation::None`] (the study's `u̇(t)` is the new-level load; default) or
 //!   [`LoadExtrapolation::Linear`] (old-level loads extrapolated, second order for state-dependent loads).
 //! * Internal fluid: [`InternalFluid::Excluded`] (default: loads are outer-surface loads, e.g. probes or
 //!   reaction + [`InternalMomentumRate`]) or [`InternalFluid::RigidBodyApproximation`] (bare reaction loads,

@@ -1,6 +1,6 @@
 //! Boundary markers fixed in the body frame, and their world positions and velocities.
 //!
-//! Discretisation of physics.md §5.1: a closed counter-clockwise chain of vertices `r_k` (body frame, relative to
+//! Discretisation of docs/model.md §5.1: a closed counter-clockwise chain of vertices `r_k` (body frame, relative to
 //! the centroid); element `l` joins vertex `l` to vertex `l + 1 (mod n)`; its marker sits at the element centroid
 //! (edge midpoint) `(r_l + r_{l+1})/2`, its weight is the element length `ds_l = |r_{l+1} − r_l|`, and its outward
 //! unit normal is `(t_y, −t_x)` with `t` the unit tangent.

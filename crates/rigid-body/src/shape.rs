@@ -5,7 +5,7 @@
 //! built in. Lengths are in the caller's unit (lattice units Δx in the coupled code), areas per unit depth (2D).
 //!
 //! # Boundary discretisation (shared with `membrane`)
-//! [`Shape2::boundary_vertices`] builds the closed, counter-clockwise vertex chain of physics.md §5.1 with the same
+//! [`Shape2::boundary_vertices`] builds the closed, counter-clockwise vertex chain of docs/model.md §5.1 with the same
 //! spacing rule as the membrane shape builders, so that a rectangle (or disk, ellipse) particle has identical markers
 //! whether rigid or soft, given the same target spacing `ds`:
 //!
@@ -51,7 +51,7 @@ pub enum Shape2 {
         /// Semi-axis `b` along body y \[length\], finite and > 0.
         semi_axis_y: f64,
     },
-    /// Rectangle `b × h` centred at the origin, sides along the body axes (the seed's particle, physics.md §1.1).
+    /// Rectangle `b × h` centred at the origin, sides along the body axes (the study's particle, docs/model.md §1.1).
     Rectangle {
         /// Side `b` along body x \[length\], finite and > 0.
         width: f64,

@@ -7,7 +7,7 @@
 //! equal-axes ellipse). Confinement corrections at `D/W ≤ 0.125` and inertial corrections at `Re_p ≤ 0.1` are below
 //! the 3 % tolerance of the task.
 //!
-//! Coupled step (one of the orders allowed by style.md §4; half-shift direct forcing, γ = 2):
+//! Coupled step (the order of `capillary_cases::scene::Scene::step` reduced to a rigid body; half-shift direct forcing, γ = 2):
 //! 1. markers at the current pose, desired velocities `v + ω × r`;
 //! 2. clear the fluid force, `compute_macroscopic()` (unforced `u*`), `Ibm::couple` → force field + reactions;
 //! 3. fluid step with the Guo source;
@@ -21,7 +21,7 @@ use lbm_core::boundary::{Edge, ZouHeWall};
 use lbm_core::{Bgk, Guo, Lattice, Solver, Threads};
 use rigid_body::{InternalFluid, InternalMomentumRate, Pt2, RigidBody2, Shape2, Vec2};
 
-/// One-step borrowing adapter of a rigid body to the IBM (the pattern of style.md §1).
+/// One-step borrowing adapter of a rigid body to the IBM: it lives for one step and bridges the orphan rule.
 struct RigidMarkers<'a> {
     body: &'a RigidBody2,
     reactions: &'a mut [Vec2],
@@ -46,7 +46,7 @@ impl LagrangianBody for RigidMarkers<'_> {
 /// How the hydrodynamic load on the body is obtained.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum LoadMethod {
-    /// The study's normal probes at 1.2 Δx (physics.md §5.6), the outer-surface stress: true mass.
+    /// The study's normal probes at 1.2 Δx (docs/model.md §5.6), the outer-surface stress: true mass.
     Probe,
     /// Direct-forcing reaction plus the rate of change of the enclosed fluid momentum (Kempe & Fröhlich 2012):
     /// the outer-surface load, true mass.

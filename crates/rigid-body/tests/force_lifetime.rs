@@ -1,4 +1,4 @@
-//! Load accumulation and its lifetime: `integrate()` clears the accumulators (a contract, style.md §3), symmetric
+//! Load accumulation and its lifetime: `integrate()` clears the accumulators (a documented contract of `RigidBody2::integrate`), symmetric
 //! loads give no torque, marker velocities are v + ω × r, and bad loads are typed errors that change nothing.
 
 use proptest::prelude::*;

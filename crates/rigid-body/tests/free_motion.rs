@@ -1,5 +1,5 @@
 //! Free motion under analytic loads: trajectories, spin and the measured order of accuracy of the schemes
-//! (physics.md §6.3). References are closed-form solutions of `m v̇ = F`, `I ω̇ = M`.
+//! (docs/model.md §6.3). References are closed-form solutions of `m v̇ = F`, `I ω̇ = M`.
 
 use rigid_body::{Integrator, LoadExtrapolation, Pt2, RigidBody2, Shape2, StepScheme, Vec2};
 
@@ -127,7 +127,7 @@ fn constant_force_and_torque_symplectic_euler_is_first_order() {
     );
 }
 
-/// Time-dependent load known at the new time level: F(t) = F0 cos(Ωt) applied as the seed's u̇(t).
+/// Time-dependent load known at the new time level: F(t) = F0 cos(Ωt) applied as the study's u̇(t).
 fn new_level_load_error(integrator: Integrator, n: usize) -> f64 {
     let mut b = disk_body(integrator, LoadExtrapolation::None);
     let m = b.mass();
@@ -197,7 +197,7 @@ fn old_level_load_needs_extrapolation_for_second_order() {
             Integrator::Bdf2,
             LoadExtrapolation::None,
             1.0,
-            "BDF2, load as new-level (seed eq. 19)",
+            "BDF2, load as new-level (study eq. 19)",
         ),
         (
             Integrator::SymplecticEuler,

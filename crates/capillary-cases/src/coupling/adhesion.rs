@@ -10,7 +10,7 @@ use adhesion_kinetics::{
 use ibm_mls::{Pt2, Vec2};
 use lbm_core::units::UnitConverter;
 
-/// The configured rate law (physics.md §7.1, §10.2).
+/// The configured rate law (docs/model.md §7.1, §10.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AnyRateLaw {
     /// Dembo et al. 1988.
@@ -62,10 +62,10 @@ pub struct AdhesionLink {
 impl AdhesionLink {
     /// Builds the population in lattice units: `σ_lu` from `σ̃`, `y_cr`, `λ` in Δx, rates × Δt, `k_BT` in lattice
     /// energy units (all through `conv`); ligands on `candidate_elements` with density `ρ_L` (regular pattern,
-    /// site at the element centroid, physics.md §2.2/§6.4); bonds in capture range at `vertices` start closed
-    /// (physics.md §1.3.6). The receptor substrate is the line `y = wall_y` (0, or the virtual wall of a lifted
+    /// site at the element centroid, docs/model.md §2.2/§6.4); bonds in capture range at `vertices` start closed
+    /// (docs/model.md §1.3.6). The receptor substrate is the line `y = wall_y` (0, or the virtual wall of a lifted
     /// soft particle, `particle.min_wall_gap`). The kinetic step limit is lifted (`max_k_dt = f64::MAX`): a rupture rate with
-    /// `k Δt ≫ 1` breaks the bond within the step (P → 1), which is what the seed's stretched bonds do
+    /// `k Δt ≫ 1` breaks the bond within the step (P → 1), which is what the study's stretched bonds do
     /// \[assumption\]; formation rates are checked by config validation instead.
     ///
     /// # Errors

@@ -1,5 +1,5 @@
-//! Contact forces between bodies and against the walls: the seed's vertex repulsion
-//! `F = C √(Δx/d⁵)` (physics.md §6.1) from the membrane crate, with the configured cut-off \[assumption\].
+//! Contact forces between bodies and against the walls: the study's vertex repulsion
+//! `F = C √(Δx/d⁵)` (docs/model.md §6.1) from the membrane crate, with the configured cut-off \[assumption\].
 //!
 //! Applied between the cell and the particle (both ways) and between the cell and both channel walls with the
 //! configured range; between the particle and the lower wall only below `contact.phys_particle_wall_range`
@@ -136,7 +136,7 @@ impl Contact {
     }
 }
 
-/// The repulsion between bodies and between the cell and the walls: the seed's law up to `contact.repulsion_range`,
+/// The repulsion between bodies and between the cell and the walls: the study's law up to `contact.repulsion_range`,
 /// cut off hard (lattice units).
 fn body_params(cfg: &ContactConfig) -> RepulsionParams {
     RepulsionParams {

@@ -3,7 +3,7 @@
 
 use lbm_core::{Bgk, Guo, LbmError, Solver, SolverState, Threads, Trt, Vec2};
 
-/// Collision operator of a scene (`lattice.collision`), physics.md §3.
+/// Collision operator of a scene (`lattice.collision`), docs/model.md §3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CollisionKind {

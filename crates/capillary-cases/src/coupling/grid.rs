@@ -17,7 +17,7 @@ pub fn grid_shape(lattice: &Lattice) -> GridShape {
 
 /// Clamps a point into the closed domain `[0, nx − 1] × [0, ny − 1]` along non-periodic axes.
 ///
-/// Probe points of elements facing a nearby wall (the particle's base 12.5 nm above it, physics.md §4 last
+/// Probe points of elements facing a nearby wall (the particle's base 12.5 nm above it, docs/model.md §4 last
 /// paragraph) would otherwise leave the domain; clamped, they sample the wall nodes \[assumption\].
 pub fn clamp_into(shape: &GridShape, x: Pt2) -> Pt2 {
     let mut p = x;
@@ -65,7 +65,7 @@ pub fn velocity_clamped<K: Kernel>(
         .map_err(sampling_error)
 }
 
-/// Normal-probe hydrodynamic loads (physics.md §5.6, seed eqs. 14–15) with probe points clamped into the domain:
+/// Normal-probe hydrodynamic loads (docs/model.md §5.6, study eqs. 14–15) with probe points clamped into the domain:
 /// for element l (centroid X_l, outward normal n_l, length l_l), X_p = clamp(X_l + h n_l),
 /// `F_l = −(p(X_p) − p_ref) n_l l_l + μ (∇u + ∇uᵀ)(X_p) n_l l_l` \[lu force per unit depth, on the body\].
 ///
@@ -102,7 +102,7 @@ mod tests {
 
     #[test]
     fn clamped_sampling_reproduces_a_linear_field_at_the_wall() {
-        // u = (0.01 y, 0): MLS reproduces linear fields exactly (physics.md §5.2), also on the clamped wall point.
+        // u = (0.01 y, 0): MLS reproduces linear fields exactly (docs/model.md §5.2), also on the clamped wall point.
         let lat = Lattice::channel(12, 9, false);
         let shape = grid_shape(&lat);
         let rho = vec![1.0; shape.len()];

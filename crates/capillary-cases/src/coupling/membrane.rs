@@ -7,7 +7,7 @@
 //!   membrane's elastic, contact and bond forces are spread to the fluid as marker force densities
 //!   (`MarkerForcing::Force`), and the vertices are advected with the interpolated fluid velocity,
 //!   `x ← x + u(x) Δt` (massless membrane). Stable at the stiffnesses of the study.
-//! - **Seed direct forcing**: the seed's scheme (physics.md §5.4, §6.2): markers prescribe
+//! - **The study's direct forcing**: the study's scheme (docs/model.md §5.4, §6.2): markers prescribe
 //!   `U^d = ½(ẋ_i + ẋ_{i+1})`, the membrane feels the fluid through normal-probe loads and moves by
 //!   `x + uΔt + ½F/m Δt²` ([`membrane::Membrane::step`]). In this implementation it diverges within ~100 steps
 //!   (a growing oscillation of the vertex velocities, seen for the cell alone and the particle alone), so it
@@ -25,7 +25,7 @@ pub enum MembraneCoupling {
     /// Spread elastic + contact + bond forces; advect vertices with the fluid (default).
     #[default]
     ExplicitForce,
-    /// The seed's direct forcing with probe loads and the ½F/m vertex update (diverges here; see module doc).
+    /// The study's direct forcing with probe loads and the ½F/m vertex update (diverges here; see module doc).
     SeedDirectForcing,
 }
 
@@ -37,7 +37,7 @@ pub enum MembraneCoupling {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MembraneVelocity {
-    /// The adjoint of the force transfer (default since the eighth session): the velocity is interpolated at the
+    /// The adjoint of the force transfer (the default): the velocity is interpolated at the
     /// markers and averaged to the vertices, `ẋ_v = ½(u(X_{v−1}) + u(X_v))`. Then the power the markers put into
     /// the fluid equals the power of the vertex forces, `Σ_l f_l ds_l · u(X_l) = Σ_v F_v · ẋ_v`, exactly (the
     /// transfer is energy-consistent, as in Peskin's formulation, Acta Numerica 11:479, 2002), and the zigzag mode
@@ -45,7 +45,7 @@ pub enum MembraneVelocity {
     /// no longer driven either.
     #[default]
     Adjoint,
-    /// The velocity interpolated at the vertices themselves (the default until the eighth session). Not the
+    /// The velocity interpolated at the vertices themselves (the former default). Not the
     /// adjoint of the force transfer: differences of the interpolated velocity between neighbouring vertices
     /// drive the zigzag mode, which the midpoint forces cannot see; on a soft particle (1Δx markers) it grows as
     /// alternating edge strains (rms 0.4 % at t·u_max/H ≈ 0.07, 13 % at 0.67 on the circular cell over the soft
@@ -160,7 +160,7 @@ impl MembraneBody {
 
     /// Explicit coupling, stage "forces": total vertex force `F_v = F_internal + F_external` (the external buffer
     /// holds contact and bond forces added before this call; it is cleared here), converted to marker force
-    /// densities on the fluid, `F_l = ½(F_l + F_{l+1}) / ds_l` (so that `Σ_l F_l ds_l = Σ_v F_v`, physics.md §5.5).
+    /// densities on the fluid, `F_l = ½(F_l + F_{l+1}) / ds_l` (so that `Σ_l F_l ds_l = Σ_v F_v`, docs/model.md §5.5).
     ///
     /// # Errors
     /// [`CasesError::Physics`] if the internal forces are not finite.
@@ -358,7 +358,7 @@ mod tests {
         let n = b.vertices().len();
         let a = MembraneMarkers(&mut b);
         assert_eq!(a.marker_positions().len(), n);
-        // markers are element midpoints (physics.md §5.1)
+        // markers are element midpoints (docs/model.md §5.1)
         let x = a.0.vertices();
         let mid = Pt2::from((x[0].coords + x[1].coords) * 0.5);
         assert!((a.marker_positions()[0] - mid).norm() < 1e-14);

@@ -1,4 +1,4 @@
-//! Shared harness of the Schäfer & Turek (1996) 2D-1 runs (physics.md §9.3): used by `tests/schafer_turek.rs` and
+//! Shared harness of the Schäfer & Turek (1996) 2D-1 runs (docs/model.md §9.3): used by `tests/schafer_turek.rs` and
 //! `examples/schafer_turek.rs`.
 //!
 //! Set-up in lattice units: D = N_D, channel 22 N_D × 4.1 N_D (nx = 22 N_D + 1, ny = 4.1 N_D + 1, on-node walls),
@@ -21,7 +21,7 @@ use ibm_mls::{
 use lbm_core::boundary::{Edge, ZouHePressure, ZouHeVelocity, ZouHeWall};
 use lbm_core::{Bgk, Guo, Lattice, Solver, Threads};
 
-/// Reference (Schäfer & Turek 1996; physics.md §9.3): centre of C_D ∈ [5.57, 5.59].
+/// Reference (Schäfer & Turek 1996; docs/model.md §9.3): centre of C_D ∈ [5.57, 5.59].
 pub const CD_REF: f64 = 5.58;
 /// Centre of C_L ∈ [0.0104, 0.0110].
 pub const CL_REF: f64 = 0.0107;

@@ -16,7 +16,7 @@
 //!
 //! # Body force at boundary nodes
 //! With Guo forcing the reported velocity is u = (Σ f e + F/2)/ρ, so Zou–He boundaries impose
-//! Σ f e = ρ u_w − F/2 at nodes that carry a body force F (physics.md §4, last paragraph).
+//! Σ f e = ρ u_w − F/2 at nodes that carry a body force F (docs/model.md §4, last paragraph).
 
 mod bounce_back;
 pub mod zou_he;

@@ -4,7 +4,7 @@
 //! With n the inward normal and t the tangent of the edge, the populations are split into
 //! unknown (e·n > 0), outgoing (e·n < 0) and tangential (e·n = 0). With
 //! S = Σ_tangential f + 2 Σ_outgoing f and the momentum to impose j = ρu − F/2 (Guo forcing,
-//! physics.md §4):
+//! docs/model.md §4):
 //!
 //! * velocity given: ρ = (S − F_n/2)/(1 − u_n);
 //! * density (pressure p = ρ/3) given, u_t = 0: j_n = ρ − S;
@@ -13,7 +13,7 @@
 //! f_n = f_{−n} + (2/3) j_n,
 //! f_{n+t} = f_{−n−t} − ½(f_t − f_{−t}) + j_n/6 + j_t/2,
 //! f_{n−t} = f_{−n+t} + ½(f_t − f_{−t}) + j_n/6 − j_t/2,
-//! which is physics.md §4 for each of the four edges. Substituted back, they return the imposed
+//! which is docs/model.md §4 for each of the four edges. Substituted back, they return the imposed
 //! ρ and Σ f e exactly (tested).
 //!
 //! **Corner rule** (nodes shared by two on-node edges, owned by the y-normal wall): with inward
@@ -21,7 +21,7 @@
 //! n₂ and n₁ + n₂ bounce back with the momentum term f_q = f_q̄ + 6 w_q e_q·j; the buried pair
 //! n₁ − n₂, n₂ − n₁ shares what remains of the density ρ_c of the diagonal neighbour, split by
 //! ±(n₁ − n₂)·j/12 so that Σ f e = j. At rest this is the usual rule f₁ = f₃, f₂ = f₄, f₅ = f₇,
-//! f₆ = f₈ = ½[ρ_c − (f₀ + … )] of physics.md §4.
+//! f₆ = f₈ = ½[ρ_c − (f₀ + … )] of docs/model.md §4.
 
 use super::{Boundary, BoundaryKind, Edge, EdgeSpan, check_profile_len};
 use crate::d2q9::{C, OPPOSITE, Q, W};
@@ -167,7 +167,7 @@ impl ZouHeVelocity {
 
     /// Plane-Poiseuille inflow between on-node walls at the two ends of the edge:
     /// u_n(s) = 4 u_max s (H − s)/H² along the inward normal, H = (edge nodes − 1),
-    /// zero at the wall nodes (physics.md §4, west inlet profile).
+    /// zero at the wall nodes (docs/model.md §4, west inlet profile).
     pub fn parabolic(edge: Edge, u_max: f64, lattice: &Lattice) -> Self {
         let len = edge.len(lattice);
         let h = (len.max(2) - 1) as f64;
