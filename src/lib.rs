@@ -19,6 +19,13 @@
 
 pub mod atlas;
 
+/// The model document, `docs/model.md`: every formula the crates implement, the study's parameters and each
+/// assumption made where the study is silent, with references. The crate docs cite it by section
+/// ("docs/model.md §6.1").
+pub mod model {
+    #![doc = include_str!("../docs/model.md")]
+}
+
 pub use adhesion_kinetics;
 pub use capillary_cases;
 pub use ibm_mls;
