@@ -3,6 +3,7 @@
 # outside it or use in-house vocabulary. Fails, printing the offending lines, if a tracked file mentions
 #   - physics.md, style.md or deps.md, or a path into a shared directory outside the repository
 #     (cite docs/model.md §N, the crate docs or the published sources instead);
+#   - the project's issue tracker ("issue #8", "the issue's target");
 #   - "the seed" meaning the published study, or the tags [seed] / "seed eq." (write "the study");
 #     lines about random-number seeds (rng, random, ChaCha, stream) are not flagged;
 #   - a change dated by the round of work that made it ("the eighth session", "this session").
@@ -28,6 +29,8 @@ check() { # description, extended regex, optional filter regex (lines matching i
 
 check "references to notes outside the repository (cite docs/model.md §N instead)" \
     '(physics|style|deps)\.md|/work/shared|\.\./shared/'
+check "references to the project's issue tracker, which is not part of the repository" \
+    '\bissue #[0-9]+|\bthe issue'"'"'s\b'
 check "in-house word for the published study (write \"the study\")" \
     '\bthe seed\b|\[seed[];:,]|\\\[seed|\bseed eqs?\.' \
     'rng|random|chacha|stream'

@@ -1,4 +1,4 @@
-//! Stability maps at the extremes of the parameters (issue #8): sweeps each parameter to and past its limits with
+//! Stability maps at the extremes of the parameters: sweeps each parameter to and past its limits with
 //! short runs on small grids, classifies every run (stable with invariants checked / refused before the start /
 //! stopped by a typed error / GARBAGE), prints the tables (Markdown) and draws the maps to
 //! `docs/figures/stability_*.png`. The same harness (`tests/stability_support`) backs `tests/stability.rs`.

@@ -1,4 +1,4 @@
-//! Stability at the extremes (issue #8): every parameter pushed to and past its limits. Each setting must either
+//! Stability at the extremes: every parameter pushed to and past its limits. Each setting must either
 //! run stably with its invariants checked (finite fields, mass, enclosed area, bonds in [0, N]), be refused before
 //! it starts, or be stopped by a typed error at the step it goes wrong; never NaN output or silent garbage.
 //!

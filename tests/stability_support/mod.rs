@@ -1,4 +1,4 @@
-//! Shared harness of the stability sweep (issue #8, "Stability at the extremes"): used by `tests/stability.rs`
+//! Shared harness of the stability sweep ("Stability at the extremes"): used by `tests/stability.rs`
 //! and `examples/stability_map.rs` (through `#[path]`), so the maps and the edge tests classify runs the same way.
 //!
 //! Every run ends in one of four [`Outcome`]s. Three are acceptable: it ran stably with its invariants checked,

@@ -1,5 +1,5 @@
 //! The membrane stiffness is a tension modulus (k_e = K_s/ℓ₀, `StiffnessConvention::TensionModulus`), so the cell's
-//! response does not depend on the marker spacing at fixed Δx and Ca (the requirement; docs/model.md §6.1).
+//! response does not depend on the marker spacing at fixed Δx and Ca (docs/model.md §6.1).
 //!
 //! Measured (N_H = 24, t·u_max/H = 0.2): δp = 0.00996, 0.01055, 0.01023 at 1.0, 0.7, 0.5 Δx — a 6 % spread, not a
 //! monotonic convergence. Below 0.5 Δx the explicit coupling becomes unstable (k_e = K_s/ℓ₀ grows as ℓ₀ shrinks;

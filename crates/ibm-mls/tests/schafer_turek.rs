@@ -114,7 +114,7 @@ fn schafer_turek_2d1_without_retraction_both_methods_err_at_first_order_from_opp
     );
 }
 
-/// The target at the finest resolution CI affords: the reaction C_D within 2 % of 5.57–5.59 at N_D = 20
+/// The target at the finest resolution CI affords: the reaction C_D within 2 % of 5.57–5.59 at N_D = 20
 /// (3 % at N_D = 10) with the markers retracted by r_d = 0.5 Δx, in diffusive scaling (u_max = 1/N_D, τ = 0.6). The probe
 /// method: the study's element integration stays low (inside the diffuse layer, and first order in h/R); the
 /// probe-contour integration of the same samples (control-surface balance) within 2 % at N_D = 20.

@@ -16,7 +16,7 @@ use nalgebra::Matrix2;
 /// 1.109 at the inlet–wall corner of the Schäfer–Turek channel at step 100). The default 0.5 flags only
 /// gross departures from the weakly compressible regime, which otherwise run on silently with finite
 /// values and speeds below the Mach limit: a creeping flow at large τ (pressure drop Δp ~ μU/L,
-/// Δρ/ρ₀ ~ Ma²/Re) or a boundary that leaks mass (measured for issue #8: a lid-driven 32² cavity at
+/// Δρ/ρ₀ ~ Ma²/Re) or a boundary that leaks mass (measured: a lid-driven 32² cavity at
 /// τ = 1000, Ma = 0.001 reaches |ρ − 1| = 0.69 by step 20 000). Tighten it with
 /// [`Solver::set_density_limit`] to about the Ma² of the flow for production runs.
 pub const DEFAULT_DENSITY_LIMIT: f64 = 0.5;

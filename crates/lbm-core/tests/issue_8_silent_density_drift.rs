@@ -1,4 +1,4 @@
-//! Issue #8 ("Stability at the extremes"): a flow can leave the weakly compressible regime with every value finite
+//! Regression (stability at the extremes): a flow can leave the weakly compressible regime with every value finite
 //! and every speed far below the Mach limit, and used to run on silently. Measured: a lid-driven 32² cavity at
 //! τ = 1000 and lid Mach number 0.001 (Re = U N/ν ≈ 5·10⁻⁵) builds the pressure a creeping flow needs,
 //! Δp ~ μU/L, i.e. Δρ/ρ₀ ~ Ma²/Re, concentrated at the lid corners, and reached |ρ − 1| = 0.69 by step 20 000. The solver's
@@ -57,7 +57,7 @@ fn creeping_cavity_at_large_tau_is_stopped_by_the_density_check() {
 #[test]
 fn without_the_band_the_same_cavity_drifts_far_from_rho0() {
     // The check is what stops the run: with the band off the values stay finite but |ρ − 1| grows past 0.5
-    // (measured 0.69 at step 20 000), the silent garbage of issue #8.
+    // (measured 0.69 at step 20 000), the silent garbage this test guards against.
     let mut s = creeping_cavity();
     s.set_density_limit(f64::INFINITY).unwrap();
     s.run(20_000).expect("finite, below the Mach limit");
