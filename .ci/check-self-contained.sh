@@ -5,7 +5,7 @@
 #     (cite docs/model.md §N, the crate docs or the published sources instead);
 #   - the project's issue tracker ("issue #8", "the issue's target");
 #   - "the seed" meaning the published study, or the tags [seed] / "seed eq." (write "the study");
-#     lines about random-number seeds (rng, random, ChaCha, stream) are not flagged;
+#     lines about random-number seeds (rng, random, ChaCha, stream, draw, u64, seeded, run.seed) are not flagged;
 #   - a change dated by the round of work that made it ("the eighth session", "this session").
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,7 +33,7 @@ check "references to the project's issue tracker, which is not part of the repos
     '\bissue #[0-9]+|\bthe issue'"'"'s\b'
 check "in-house word for the published study (write \"the study\")" \
     '\bthe seed\b|\[seed[];:,]|\\\[seed|\bseed eqs?\.' \
-    'rng|random|chacha|stream'
+    'rng|random|chacha|stream|draw|u64|seeded|run\.seed|the seed of the (run|rng|generator|stream|pattern)'
 check "changes dated by the round of work (history goes to CHANGELOG.md)" \
     '\b(first|second|third|fourth|fifth|sixth|seventh|eighth|ninth|tenth|[0-9]+(st|nd|rd|th)|this|that|same|previous|next|last|one|two|three|four) sessions?\b'
 
