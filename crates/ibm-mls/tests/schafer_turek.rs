@@ -1,8 +1,8 @@
-//! Schäfer & Turek (1996) benchmark 2D-1 (steady flow past a cylinder, Re = 20; physics.md §9.3) with lbm-core and
+//! Schäfer & Turek (1996) benchmark 2D-1 (steady flow past a cylinder, Re = 20; docs/model.md §9.3) with lbm-core and
 //! a direct-forced cylinder: C_D, C_L and Δp at several resolutions, both load methods (normal probes, the study's;
 //! and the direct-forcing reaction), with and without marker retraction. Set-up: `tests/common/schafer_turek.rs`.
 //!
-//! Reference (Schäfer & Turek 1996; physics.md §9.3): C_D ∈ [5.57, 5.59], C_L ∈ [0.0104, 0.0110],
+//! Reference (Schäfer & Turek 1996; docs/model.md §9.3): C_D ∈ [5.57, 5.59], C_L ∈ [0.0104, 0.0110],
 //! Δp ∈ [0.1172, 0.1176]. Measured figures and their discussion: VALIDATION.md §5.
 //!
 //! Two error sources were measured and are handled here:
@@ -134,7 +134,7 @@ fn schafer_turek_2d1_without_retraction_both_methods_err_at_first_order_from_opp
     );
 }
 
-/// The target at the finest resolution CI affords: the reaction C_D within 2 % of 5.57–5.59 at N_D = 20
+/// The target at the finest resolution CI affords: the reaction C_D within 2 % of 5.57–5.59 at N_D = 20
 /// (3 % at N_D = 10) with the markers retracted by r_d = 0.5 Δx, in diffusive scaling (u_max = 1/N_D, τ = 0.6). The probe
 /// method: the study's element integration stays low (inside the diffuse layer, and first order in h/R); the
 /// probe-contour integration of the same samples (control-surface balance) within 2 % at N_D = 20.
@@ -162,7 +162,7 @@ fn schafer_turek_2d1_drag_within_two_percent() {
         );
         assert!(
             o.cl_reaction > 0.0 && rel(o.cl_reaction, CL_REF) < 0.2,
-            "N_D = {n}: reaction C_L {} not within 20 % of 0.0107 (physics.md §9.3: 10–30 % usual)",
+            "N_D = {n}: reaction C_L {} not within 20 % of 0.0107 (docs/model.md §9.3: 10–30 % usual)",
             o.cl_reaction
         );
         assert!(

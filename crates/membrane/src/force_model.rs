@@ -38,13 +38,13 @@ pub trait ForceModel: Send + Sync + std::fmt::Debug {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Model {
-    /// Edge stretching, physics.md §6.1.
+    /// Edge stretching, docs/model.md §6.1.
     Stretching(Stretching),
-    /// The study's bending law (not an exact gradient), physics.md §6.1.
+    /// The study's bending law (not an exact gradient), docs/model.md §6.1.
     Bending(Bending),
     /// Exact-gradient bending on turning angles.
     ExactBending(ExactBending),
-    /// Enclosed-area penalty, physics.md §6.1.
+    /// Enclosed-area penalty, docs/model.md §6.1.
     AreaPenalty(AreaPenalty),
 }
 

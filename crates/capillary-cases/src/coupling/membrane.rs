@@ -7,7 +7,7 @@
 //!   membrane's elastic, contact and bond forces are spread to the fluid as marker force densities
 //!   (`MarkerForcing::Force`), and the vertices are advected with the interpolated fluid velocity,
 //!   `x ← x + u(x) Δt` (massless membrane). Stable at the stiffnesses of the study.
-//! - **Seed direct forcing**: the seed's scheme (physics.md §5.4, §6.2): markers prescribe
+//! - **The study's direct forcing**: the study's scheme (docs/model.md §5.4, §6.2): markers prescribe
 //!   `U^d = ½(ẋ_i + ẋ_{i+1})`, the membrane feels the fluid through normal-probe loads and moves by
 //!   `x + uΔt + ½F/m Δt²` ([`membrane::Membrane::step`]). In this implementation it diverges within ~100 steps
 //!   (a growing oscillation of the vertex velocities, seen for the cell alone and the particle alone), so it
@@ -26,7 +26,7 @@ pub enum MembraneCoupling {
     /// Spread elastic + contact + bond forces; advect vertices with the fluid (default).
     #[default]
     ExplicitForce,
-    /// The seed's direct forcing with probe loads and the ½F/m vertex update (diverges here; see module doc).
+    /// The study's direct forcing with probe loads and the ½F/m vertex update (diverges here; see module doc).
     SeedDirectForcing,
 }
 
@@ -39,7 +39,7 @@ pub enum MembraneCoupling {
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum MembraneVelocity {
-    /// The adjoint of the force transfer (default since the eighth session): the velocity is interpolated at the
+    /// The adjoint of the force transfer (the default): the velocity is interpolated at the
     /// markers and averaged to the vertices, `ẋ_v = ½(u(X_{v−1}) + u(X_v))`. Then the power the markers put into
     /// the fluid equals the power of the vertex forces, `Σ_l f_l ds_l · u(X_l) = Σ_v F_v · ẋ_v`, exactly (the
     /// transfer is energy-consistent, as in Peskin's formulation, Acta Numerica 11:479, 2002), and the zigzag mode
@@ -47,7 +47,7 @@ pub enum MembraneVelocity {
     /// no longer driven either.
     #[default]
     Adjoint,
-    /// The velocity interpolated at the vertices themselves (the default until the eighth session). Not the
+    /// The velocity interpolated at the vertices themselves (the former default). Not the
     /// adjoint of the force transfer: differences of the interpolated velocity between neighbouring vertices
     /// drive the zigzag mode, which the midpoint forces cannot see; on a soft particle (1Δx markers) it grows as
     /// alternating edge strains (rms 0.4 % at t·u_max/H ≈ 0.07, 13 % at 0.67 on the circular cell over the soft
@@ -162,7 +162,7 @@ impl MembraneBody {
 
     /// Explicit coupling, stage "forces": total vertex force `F_v = F_internal + F_external` (the external buffer
     /// holds contact and bond forces added before this call; it is cleared here), converted to marker force
-    /// densities on the fluid, `F_l = ½(F_l + F_{l+1}) / ds_l` (so that `Σ_l F_l ds_l = Σ_v F_v`, physics.md §5.5).
+    /// densities on the fluid, `F_l = ½(F_l + F_{l+1}) / ds_l` (so that `Σ_l F_l ds_l = Σ_v F_v`, docs/model.md §5.5).
     ///
     /// # Errors
     /// [`CasesError::Physics`] if the internal forces are not finite.
@@ -250,7 +250,7 @@ impl MembraneBody {
     }
 
     /// Vertex velocities of the last step \[lu\]: with the explicit coupling the velocity the vertices were moved
-    /// with ([`MembraneVelocity`]; of the last sub-step), with the seed's direct forcing the membrane's own
+    /// with ([`MembraneVelocity`]; of the last sub-step), with the study's direct forcing the membrane's own
     /// backward-difference velocity ([`membrane::Membrane::velocities`]). Zero before the first step.
     pub fn vertex_velocities(&self) -> &[Vec2] {
         match self.coupling {
@@ -260,7 +260,7 @@ impl MembraneBody {
     }
 
     /// Vertex forces of the last step \[lu\]: with the explicit coupling the total force spread to the fluid,
-    /// `F_v = F_internal + F_contact + F_bonds` ([`MembraneBody::collect_forces`]); with the seed's direct forcing
+    /// `F_v = F_internal + F_contact + F_bonds` ([`MembraneBody::collect_forces`]); with the study's direct forcing
     /// the internal (elastic) forces only. Zero before the first step.
     pub fn vertex_forces(&self) -> &[Vec2] {
         match self.coupling {
@@ -386,7 +386,7 @@ mod tests {
         let n = b.vertices().len();
         let a = MembraneMarkers(&mut b);
         assert_eq!(a.marker_positions().len(), n);
-        // markers are element midpoints (physics.md §5.1)
+        // markers are element midpoints (docs/model.md §5.1)
         let x = a.0.vertices();
         let mid = Pt2::from((x[0].coords + x[1].coords) * 0.5);
         assert!((a.marker_positions()[0] - mid).norm() < 1e-14);
