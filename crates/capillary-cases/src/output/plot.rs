@@ -151,10 +151,7 @@ pub fn write_figure<F: Figure>(
         &crate::output::png_with_provenance(&render_png(fig)?, Some(&prov))?,
     )?;
     let mut text = render_svg(fig)?;
-    let comment = format!(
-        "<!-- {} -->\n",
-        prov.line().replace("--", "- -")
-    );
+    let comment = format!("<!-- {} -->\n", prov.line().replace("--", "- -"));
     let at = text.find("<svg").unwrap_or(0);
     text.insert_str(at, &comment);
     write_atomic(&svg, text.as_bytes())?;
