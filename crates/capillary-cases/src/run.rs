@@ -342,7 +342,7 @@ pub fn clear_run_outputs(dir: &Path) -> Result<(), CasesError> {
 enum Start {
     Fresh,
     Resume(Box<Checkpoint>),
-    Finished(Summary),
+    Finished(Box<Summary>),
 }
 
 fn refused(path: &Path, reason: String) -> CasesError {
@@ -435,7 +435,7 @@ fn plan_start(
                     "{} holds the finished run of this configuration: nothing to resume (--force reruns it)",
                     dir.display()
                 )));
-                return Ok(Start::Finished(out.read_summary()?));
+                return Ok(Start::Finished(Box::new(out.read_summary()?)));
             }
             events(RunEvent::Message(if opts.resume {
                 format!(
@@ -506,7 +506,7 @@ pub fn run_case(
     let out = RunOutput::new(&opts.out_dir).with_provenance(provenance.clone());
     let start = plan_start(cfg, &conv, &out, opts, events)?;
     if let Start::Finished(s) = start {
-        return Ok(s);
+        return Ok(*s);
     }
     write_atomic(
         &out.path(OWNER_FILE),
