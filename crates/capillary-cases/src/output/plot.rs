@@ -12,7 +12,7 @@
 //! backend; [`render_png`] draws it into an RGB buffer and encodes it with [`encode_png`] (the one place PNG bytes
 //! are made), [`render_svg`] into an SVG string. Text uses the vendored DejaVu Sans (`assets/`, registered once as
 //! `sans-serif` for the bitmap backend; the SVG names the family `sans-serif`), so no system fonts are needed.
-//! [`redraw`] redraws every figure of a run or sweep directory from its files (`capillary plot DIR`).
+//! [`redraw()`] redraws every figure of a run or sweep directory from its files (`capillary plot DIR`).
 //! Everything plotters-specific stays in this module and its submodules.
 
 pub mod redraw;
