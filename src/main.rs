@@ -105,35 +105,7 @@ enum ProblemArg {
 enum Command {
     /// Run one scene (default: the embedded cell over a soft adhering particle, h/b = 0.25).
     #[command(after_help = OUTPUTS_HELP)]
-    Run {
-        /// Scene TOML file or registered scene name.
-        scene: Option<String>,
-        /// Output directory (default: out/<scene name>/).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Continue from checkpoint.json in the output directory (of the same configuration; only run.t_end may
-        /// change). Without a checkpoint the run starts from step 0 and says so; a finished run is left alone.
-        #[arg(long)]
-        resume: bool,
-        /// Remove the run outputs already in the output directory (of any configuration) before running.
-        #[arg(long)]
-        force: bool,
-        /// Validate and print the parameter table (what `info` prints); write nothing.
-        #[arg(long)]
-        dry_run: bool,
-        /// Set a dotted field of the scene before validation, e.g. `--set cell.ca=2e-3` (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Print wall-clock time per stage of the coupled step.
-        #[arg(long)]
-        profile: bool,
-        /// Fluid kernel threads.
-        #[arg(long, value_enum)]
-        threads: Option<ThreadsArg>,
-        #[arg(long, value_name = "NAME", long_help = capillary::atlas::presets::PRESETS_HELP)]
-        /// Named set of overrides applied before validation: draft, default, fine.
-        preset: Option<String>,
-    },
+    Run(RunArgs),
     /// Run a sweep (default: the study's matrix); finished cases are skipped.
     Sweep {
         /// Sweep TOML file.
@@ -350,15 +322,34 @@ fn with_preset(cfg: SceneConfig, preset: Option<&str>) -> Result<SceneConfig> {
 }
 
 /// Options of `capillary run` (the flags of [`Command::Run`]).
+#[derive(clap::Args, Debug, Default)]
 struct RunArgs {
+    /// Scene TOML file or registered scene name.
     scene: Option<String>,
+    /// Output directory (default: out/<scene name>/).
+    #[arg(long)]
     out: Option<PathBuf>,
+    /// Continue from checkpoint.json in the output directory (of the same configuration; only run.t_end may
+    /// change). Without a checkpoint the run starts from step 0 and says so; a finished run is left alone.
+    #[arg(long)]
     resume: bool,
+    /// Remove the run outputs already in the output directory (of any configuration) before running.
+    #[arg(long)]
     force: bool,
+    /// Validate and print the parameter table (what `info` prints); write nothing.
+    #[arg(long)]
     dry_run: bool,
+    /// Set a dotted field of the scene before validation, e.g. `--set cell.ca=2e-3` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Print wall-clock time per stage of the coupled step.
+    #[arg(long)]
     profile: bool,
+    /// Fluid kernel threads.
+    #[arg(long, value_enum)]
     threads: Option<ThreadsArg>,
+    #[arg(long, value_name = "NAME", long_help = capillary::atlas::presets::PRESETS_HELP)]
+    /// Named set of overrides applied before validation: draft, default, fine.
     preset: Option<String>,
 }
 
@@ -666,39 +657,9 @@ fn error_text(e: &anyhow::Error) -> String {
 
 fn main() {
     let cli = Cli::parse();
-    let command = cli.command.unwrap_or(Command::Run {
-        scene: None,
-        out: None,
-        resume: false,
-        force: false,
-        dry_run: false,
-        set: Vec::new(),
-        profile: false,
-        threads: None,
-        preset: None,
-    });
+    let command = cli.command.unwrap_or(Command::Run(RunArgs::default()));
     let r = match command {
-        Command::Run {
-            scene,
-            out,
-            resume,
-            force,
-            dry_run,
-            set,
-            profile,
-            threads,
-            preset,
-        } => cmd_run(RunArgs {
-            scene,
-            out,
-            resume,
-            force,
-            dry_run,
-            set,
-            profile,
-            threads,
-            preset,
-        }),
+        Command::Run(a) => cmd_run(a),
         Command::Sweep { sweep, out, jobs } => cmd_sweep(sweep, out, jobs),
         Command::Plot { dir } => plot_dir(&dir),
         Command::Scenes => SCENES

@@ -737,6 +737,8 @@ fn write_figures(
             note,
         )?;
     }
+    #[cfg(not(feature = "plots"))]
+    let _ = (series, note); // the figures need the `plots` feature
     Ok(())
 }
 

@@ -418,6 +418,27 @@ fn mark_in_view(v: &StudyValue, t_max: f64) -> bool {
     }
 }
 
+/// Draws the Cell Alone baseline `b` (dashed, [`BASELINE_COLOR`]) up to `t_max`.
+fn draw_baseline<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    b: &[(f64, f64)],
+    t_max: f64,
+) -> Result<(), CasesError> {
+    chart
+        .draw_series(DashedLineSeries::new(
+            b.iter().copied().filter(|p| p.0 <= t_max),
+            10,
+            6,
+            BASELINE_COLOR.stroke_width(2),
+        ))
+        .map_err(draw_err)?;
+    Ok(())
+}
+
 /// Draws the curves, the baseline and the study marks of one panel on a built chart.
 fn draw_marks<DB: DrawingBackend>(
     chart: &mut ChartContext<
@@ -588,14 +609,7 @@ impl Figure for TimeSeriesFigure<'_> {
             }
             mesh.draw().map_err(draw_err)?;
             if let Some((b, _)) = &base {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        b.iter().copied().filter(|p| p.0 <= t_max),
-                        10,
-                        6,
-                        BASELINE_COLOR.stroke_width(2),
-                    ))
-                    .map_err(draw_err)?;
+                draw_baseline(&mut chart, b, t_max)?;
             }
             draw_marks(&mut chart, &marks, t_max)?;
             chart
@@ -1080,14 +1094,7 @@ impl Figure for PanelsFigure<'_> {
                 }
                 mesh.draw().map_err(draw_err)?;
                 if let Some(b) = &base {
-                    chart
-                        .draw_series(DashedLineSeries::new(
-                            b.iter().copied().filter(|p| p.0 <= t_max),
-                            10,
-                            6,
-                            BASELINE_COLOR.stroke_width(2),
-                        ))
-                        .map_err(draw_err)?;
+                    draw_baseline(&mut chart, b, t_max)?;
                 }
                 let marks: Vec<&StudyValue> = col
                     .study
