@@ -55,6 +55,8 @@ pub const RUN_OUTPUTS: &[&str] = &[
     "shapes.png",
     "shapes.svg",
     "run.pvd",
+    crate::output::PROVENANCE_FILE,
+    crate::output::figdata::SHAPES_FILE,
     CHECKPOINT_FILE,
     OWNER_FILE,
 ];
@@ -309,7 +311,8 @@ fn vtk_frames(dir: &Path) -> Vec<(usize, PathBuf)> {
             let name = e.file_name().to_string_lossy().into_owned();
             let stem = name
                 .strip_prefix("fluid_")
-                .or_else(|| name.strip_prefix("bodies_"))?;
+                .or_else(|| name.strip_prefix("bodies_"))
+                .or_else(|| name.strip_prefix("bonds_"))?;
             let idx = stem.split('.').next()?.parse::<usize>().ok()?;
             Some((idx, e.path()))
         })

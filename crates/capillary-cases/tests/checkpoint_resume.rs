@@ -228,6 +228,9 @@ fn out_dir_of_another_configuration_is_refused_and_force_leaves_nothing_stale() 
     let d = tmp("out-dir");
     run_case(&cfg, &opts_in(&d), &mut |_| {}).unwrap();
     assert!(d.join("shapes.png").is_file() && d.join("vtk/fluid_00003.vti").is_file());
+    assert!(d.join("shapes.json").is_file() && d.join("provenance.json").is_file());
+    let bond_frame = d.join("vtk/bonds_00003.vtp");
+    let had_bond_frame = bond_frame.is_file();
     let hash = std::fs::read_to_string(d.join("config.hash")).unwrap();
     assert_eq!(
         hash.trim(),
@@ -256,6 +259,11 @@ fn out_dir_of_another_configuration_is_refused_and_force_leaves_nothing_stale() 
     assert!(!d.join("summary.json").exists(), "stale summary.json");
     assert!(!d.join("shapes.png").exists(), "stale shapes.png");
     assert!(!d.join("vtk/fluid_00003.vti").exists(), "stale VTK frame");
+    assert!(!d.join("shapes.json").exists(), "stale shapes.json");
+    assert!(
+        !bond_frame.exists(),
+        "stale bond frame (the first run wrote one: {had_bond_frame})"
+    );
     // finish it: frames 0..=2 only (vtk_every 0.02 to t_end 0.03: steps 0, 1382, end)
     let mut o = opts_in(&d);
     o.resume = true;
