@@ -334,7 +334,13 @@ fn weak_bonds_on_a_coarse_grid_are_stopped_at_the_wall_not_garbage() {
     // cut-off is C·100^(5/2) = 0.88 lu at N_H = 12): the rigid particle sinks into the wall; the wall contact
     // stops it with a typed error naming the vertex and its signed distance (measured at step 193). Both
     // repulsion laws are pinned with `contact.rigid_particle_wall = "repulsion"` (the former default); the default constraint is checked last.
+    // Measured with the per-element ligands (ρ_L = 0.5 of the base elements: one or two at N_H = 12), kept because
+    // it is the case that reaches the wall; with the 60 ligands of the default spacing placement the bonds hold the
+    // particle off the wall and the same run is stable (measured).
     let mut cfg = particle(0.1, 1.0);
+    let mut a = cfg.adhesion_or_default();
+    a.ligand_placement = capillary::capillary_cases::config::LigandPlacement::PerElement;
+    cfg.adhesion = Some(a);
     cfg.ibm.kernel = capillary::capillary_cases::config::KernelKind::MlsExponential;
     cfg.contact.particle_wall_truncation = capillary::membrane::Truncation::Hard;
     cfg.contact.rigid_particle_wall =

@@ -78,7 +78,7 @@ pub mod substrate;
 
 pub use error::AdhesionError;
 pub use events::{BondEvent, EventKind, EventLog, StepReport};
-pub use ligand::{Ligand, LigandPattern, ligands_from_density};
+pub use ligand::{Ligand, LigandPattern, ligands_along_path, ligands_from_density};
 pub use population::{
     BondGeometry, BondPopulation, BondState, KineticsMode, KineticsOptions, PopulationState,
 };

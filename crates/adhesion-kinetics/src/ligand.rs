@@ -141,6 +141,103 @@ pub fn ligands_from_density(
     Ok(out)
 }
 
+/// Ligands at a physical spacing along a path of elements: `N = round(L/spacing)` ligands (ids `0..N`) at the
+/// arc lengths `s_k = (k + ½) L/N` of the path, `L` the summed length of `elements` on the chain `vertices`.
+///
+/// `elements` is the path in the order it is walked (consecutive elements of the chain, e.g. a particle's base
+/// from one corner to the other); each ligand is placed on the element containing `s_k`, at the fraction of its
+/// length there ([`Ligand::site`], [`Ligand::spread`]), so an element longer than the spacing carries several
+/// ligands and one shorter carries none. This makes the ligand count and positions a property of the surface, not
+/// of the marker spacing: on a straight base whose corners are vertices the sites are at `(k + ½) b/N` from the
+/// first corner for every discretisation of the base \[docs/model.md §2.2: the study's N_L,0 = 60 ligands on its
+/// 2 μm base, 33.3 nm apart\]. Element `e` joins vertex `e` to vertex `(e + 1) mod n`. Zero-length elements carry
+/// no ligand; a path of zero length gives none.
+///
+/// # Errors
+/// [`AdhesionError::InvalidParameter`] if `spacing` is not finite and > 0, or a vertex of the path is not
+/// finite; [`AdhesionError::ElementOutOfRange`] for an element index `≥ vertices.len()` (reported with
+/// `ligand_id` = its position in `elements`).
+///
+/// # Example
+/// ```
+/// use adhesion_kinetics::{Pt2, ligands_along_path};
+/// // a 2 μm base in four elements of 0.5 μm, ligands 1/3 μm apart: six, at (k + ½)/3 μm
+/// let v: Vec<Pt2> = (0..5).map(|i| Pt2::new(0.5 * i as f64, 0.0)).chain([Pt2::new(1.0, 1.0)]).collect();
+/// let l = ligands_along_path(&v, &[0, 1, 2, 3], 1.0 / 3.0).unwrap();
+/// assert_eq!(l.len(), 6);
+/// let x: Vec<f64> = l.iter().map(|l| l.site(&v).x).collect();
+/// for (k, x) in x.iter().enumerate() {
+///     assert!((x - (k as f64 + 0.5) / 3.0).abs() < 1e-12);
+/// }
+/// ```
+pub fn ligands_along_path(
+    vertices: &[Pt2],
+    elements: &[usize],
+    spacing: f64,
+) -> Result<Vec<Ligand>, AdhesionError> {
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(AdhesionError::InvalidParameter {
+            name: "ligand spacing",
+            value: spacing,
+            limit: "finite and > 0",
+        });
+    }
+    let n = vertices.len();
+    let mut total = 0.0;
+    for (k, &e) in elements.iter().enumerate() {
+        if e >= n {
+            return Err(AdhesionError::ElementOutOfRange {
+                ligand_id: k as u64,
+                element: e,
+                n_elements: n,
+            });
+        }
+        let (a, b) = (vertices[e], vertices[(e + 1) % n]);
+        for c in [a.x, a.y, b.x, b.y] {
+            if !c.is_finite() {
+                return Err(AdhesionError::InvalidParameter {
+                    name: "path vertex coordinate",
+                    value: c,
+                    limit: "finite",
+                });
+            }
+        }
+        total += (b - a).norm();
+    }
+    let count = (total / spacing).round();
+    if count < 1.0 {
+        return Ok(Vec::new());
+    }
+    let count = count as usize;
+    let step = total / count as f64;
+    let mut out = Vec::with_capacity(count);
+    let (mut start, mut k) = (0.0, 0usize);
+    for &e in elements {
+        let len = (vertices[(e + 1) % n] - vertices[e]).norm();
+        if len <= 0.0 {
+            continue;
+        }
+        let end = start + len;
+        // every site s_k = (k + ½) step in [start, end) lies on this element (the last one takes the rest)
+        while k < count {
+            let s = (k as f64 + 0.5) * step;
+            if s >= end {
+                break;
+            }
+            out.push(Ligand {
+                id: k as u64,
+                element: e,
+                fraction: ((s - start) / len).clamp(0.0, 1.0),
+            });
+            k += 1;
+        }
+        start = end;
+    }
+    // `start` sums the lengths in the order `total` did, so the last site, half a step below `total`, was placed.
+    debug_assert_eq!(out.len(), count);
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,5 +303,80 @@ mod tests {
         assert_eq!(f[0], Vec2::new(0.0, -1.0));
         assert!(Ligand::new(0, 0, 1.5).is_err());
         assert!(ligands_from_density(0..3, -0.1, LigandPattern::Regular, 0.5).is_err());
+    }
+
+    /// A straight 2 μm base (study: N_L,0 = 60 ligands, docs/model.md §2.2) cut into 8, 12, 24 and 60 equal
+    /// elements and into uneven ones: the same 60 sites at (k + ½)·b/60 every time.
+    #[test]
+    fn ligands_along_a_path_do_not_depend_on_the_elements() {
+        let b = 2.0;
+        let spacing = b / 60.0;
+        let base = |cuts: &[f64]| -> Vec<Pt2> {
+            // vertices at the cuts along y = 0.1, closed over the top
+            let mut v: Vec<Pt2> = cuts.iter().map(|&x| Pt2::new(x, 0.1)).collect();
+            v.push(Pt2::new(b, 0.6));
+            v.push(Pt2::new(0.0, 0.6));
+            v
+        };
+        let uniform = |m: usize| (0..=m).map(|i| b * i as f64 / m as f64).collect::<Vec<_>>();
+        let uneven = vec![0.0, 0.013, 0.5, 0.51, 1.2, 1.9, 1.95, 2.0];
+        for cuts in [uniform(8), uniform(12), uniform(24), uniform(60), uneven] {
+            let v = base(&cuts);
+            let path: Vec<usize> = (0..cuts.len() - 1).collect();
+            let l = ligands_along_path(&v, &path, spacing).unwrap();
+            assert_eq!(
+                l.len(),
+                60,
+                "{} elements: N = round(b/spacing) = 60",
+                path.len()
+            );
+            for (k, lig) in l.iter().enumerate() {
+                assert_eq!(lig.id, k as u64, "ids are the ordinals");
+                let x = lig.site(&v);
+                let want = (k as f64 + 0.5) * b / 60.0;
+                assert!(
+                    (x.x - want).abs() < 1e-12 && (x.y - 0.1).abs() < 1e-15,
+                    "{} elements: ligand {k} at {x}, expected ({want}, 0.1)",
+                    path.len()
+                );
+                assert!(path.contains(&lig.element) && (0.0..=1.0).contains(&lig.fraction));
+            }
+        }
+    }
+
+    #[test]
+    fn ligands_along_a_path_refuse_bad_input_and_skip_empty_elements() {
+        let v = [
+            Pt2::new(0.0, 0.0),
+            Pt2::new(1.0, 0.0),
+            Pt2::new(1.0, 0.0),
+            Pt2::new(0.5, 1.0),
+        ];
+        // element 1 has zero length: no ligand on it
+        let l = ligands_along_path(&v, &[0, 1], 0.25).unwrap();
+        assert_eq!(l.len(), 4);
+        assert!(l.iter().all(|l| l.element == 0), "{l:?}");
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(
+                matches!(
+                    ligands_along_path(&v, &[0], bad),
+                    Err(AdhesionError::InvalidParameter {
+                        name: "ligand spacing",
+                        ..
+                    })
+                ),
+                "spacing {bad} must be refused"
+            );
+        }
+        assert!(matches!(
+            ligands_along_path(&v, &[0, 7], 0.25),
+            Err(AdhesionError::ElementOutOfRange {
+                element: 7,
+                n_elements: 4,
+                ..
+            })
+        ));
+        // a path shorter than half a spacing carries none
+        assert!(ligands_along_path(&v, &[0], 3.0).unwrap().is_empty());
     }
 }

@@ -697,12 +697,19 @@ fn particle_body(
         // ligand candidates: elements facing the wall (outward normal pointing down)
         let v = part.vertices();
         let n = v.len();
+        let faces_wall = |l: usize| {
+            let t = v[(l + 1) % n] - v[l];
+            let len = t.norm();
+            len > 0.0 && -t.x / len < -0.5
+        };
+        // the wall-facing path in chain order, from the candidate whose predecessor is not one (a path that
+        // wraps past vertex 0 stays in one piece)
+        let first = (0..n)
+            .find(|&l| faces_wall(l) && !faces_wall((l + n - 1) % n))
+            .unwrap_or(0);
         let candidates: Vec<usize> = (0..n)
-            .filter(|&l| {
-                let t = v[(l + 1) % n] - v[l];
-                let len = t.norm();
-                len > 0.0 && -t.x / len < -0.5
-            })
+            .map(|k| (first + k) % n)
+            .filter(|&l| faces_wall(l))
             .collect();
         adhesion = Some(AdhesionLink::new(
             &a,

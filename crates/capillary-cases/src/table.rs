@@ -11,7 +11,9 @@
 //! marker spacing.
 
 use crate::config::MembraneVelocity;
-use crate::config::{BendingLaw, LoadMethod, ParticleMechanics, RateLawKind, RigidWallContact};
+use crate::config::{
+    BendingLaw, LigandPlacement, LoadMethod, ParticleMechanics, RateLawKind, RigidWallContact,
+};
 use crate::error::CasesError;
 use crate::resolved::{MembraneNumbers, Resolved};
 use lbm_core::units::UnitConverter;
@@ -556,17 +558,28 @@ fn bond_rows(r: &Resolved, rows: &mut Vec<ParamRow>) {
             Some(("σλ²/(2k_BT)", b.elastic_over_thermal)),
             "assumption",
         ),
+        match a.ligand_placement {
+            LigandPlacement::Spacing => row(
+                "ligand spacing (N_L,0 = 60 on the 2 μm base)",
+                "s_L",
+                Some(a.phys_ligand_spacing),
+                "m",
+                Some(r.units.length_to_lattice(a.phys_ligand_spacing)),
+                None,
+                "study",
+            ),
+            LigandPlacement::PerElement => row(
+                "ligand density (fraction of elements)",
+                "ρ_L",
+                None,
+                "",
+                None,
+                Some(("ρ_L", a.ligand_density)),
+                "study",
+            ),
+        },
         row(
-            "ligand density",
-            "ρ_L",
-            None,
-            "",
-            None,
-            Some(("ρ_L", a.ligand_density)),
-            "study",
-        ),
-        row(
-            "ligand-bearing elements",
+            "ligands on the particle",
             "N_lig",
             None,
             "",

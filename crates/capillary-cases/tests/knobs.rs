@@ -394,11 +394,15 @@ fn rigid_particle_wall_constraint_holds_an_anchored_particle_that_the_repulsion_
     // passing cell presses the particle towards the wall. Measured: with the repulsion (stiffness 5F/(2d), far
     // beyond the explicit bound k Δt²/m < 4 inside its 0.025Δx range) the base goes through the wall at
     // t·u_max/H = 1.089 (a marker at y = −0.013); with the constraint the run continues to t* = 5 (N_L 1).
+    // Measured with the four base ligands of the per-element placement (ρ_L = 0.5 of 8 elements), kept here
+    // because it is the case the repulsion cannot hold; with the 60 ligands of the default spacing placement the
+    // repulsion holds it too (`capillary run cell_over_adhering_particle --set adhesion.bond_geometry=anchored
+    // --set contact.rigid_particle_wall=repulsion`: to t* = 5, N_L 1, δp max 0.0252).
     let t_end = 1.2;
     let run = |mode: &str| {
         let c = cfg(&format!(
-            "[adhesion]\nbond_geometry = \"anchored\"\n[contact]\nrigid_particle_wall = \"{mode}\"\n\
-             [run]\nt_end = {t_end}"
+            "[adhesion]\nbond_geometry = \"anchored\"\nligand_placement = \"per_element\"\n\
+             [contact]\nrigid_particle_wall = \"{mode}\"\n[run]\nt_end = {t_end}"
         ));
         let d_c = c
             .validate()

@@ -1,7 +1,7 @@
 //! The bending-free circular cell (the study's k_b = 0) squeezed over a rigid adhering h/b = 0.5 particle (the
 //! study's matrix, docs/model.md §1.1), N_H = 30, τ = 1, Re_sim 0.1, seed 42: with docs/model.md §5.2's exponential MLS
 //! weight, the vertex velocity sampled at the vertices (`MembraneVelocity::Vertex`) and the particle–wall
-//! repulsion on the rigid particle (`RigidWallContact::Repulsion`; both the former defaults; with
+//! repulsion on the rigid particle (`RigidWallContact::Repulsion`; both the former defaults; four per-element ligands; with
 //! the wall constraint the same run reaches t* = 2.5, δp max 0.058) the compressed membrane drifts into marker-scale folds and stops with a self-intersection of the cell at
 //! t·u_max/H = 2.20; with the default cubic-spline weight (`KernelKind`: a translation-invariant enough kernel,
 //! `crates/ibm-mls/tests/self_coupling.rs`) it passes that point intact, and so does the exponential weight with
@@ -9,7 +9,9 @@
 //!
 //! Cost: three runs of about 120 000 coupled steps on a 301 × 31 lattice (≈ 35 s each on this machine).
 
-use capillary_cases::config::{BendingLaw, KernelKind, RigidWallContact, SceneConfig};
+use capillary_cases::config::{
+    BendingLaw, KernelKind, LigandPlacement, RigidWallContact, SceneConfig,
+};
 use capillary_cases::coupling::membrane::MembraneVelocity;
 use capillary_cases::error::CasesError;
 use capillary_cases::run::{RunOptions, run_case};
@@ -37,6 +39,13 @@ fn squeezed(
     cfg.ibm.kernel = kernel;
     cfg.ibm.membrane_velocity = velocity;
     cfg.contact.rigid_particle_wall = wall;
+    if tag == "exp" {
+        // the fold below was measured (t* 2.20) with the four base ligands of the per-element placement; with the
+        // 60 ligands of the default spacing placement the same run folds earlier (t* 1.39, measured)
+        let mut a = cfg.adhesion_or_default();
+        a.ligand_placement = LigandPlacement::PerElement;
+        cfg.adhesion = Some(a);
+    }
     let cfg: SceneConfig = cfg;
     let dir = std::env::temp_dir().join(format!("capillary-squeeze-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

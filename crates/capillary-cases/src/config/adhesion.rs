@@ -14,6 +14,24 @@ pub enum BondGeometryKind {
     WallNormal,
 }
 
+/// The study's ligand spacing \[m\]: N_L,0 = 60 ligands on the b = 2 μm base (docs/model.md §1.1, §2.2).
+pub const STUDY_LIGAND_SPACING: f64 = 2.0e-6 / 60.0;
+
+/// Where the ligands sit (`adhesion.ligand_placement`, docs/model.md §2.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum LigandPlacement {
+    /// At the physical spacing `adhesion.phys_ligand_spacing` along the wall-facing surface, several per element
+    /// where elements are longer (default): the ligand count and sites do not depend on the grid (the study's
+    /// N_L,0 = 60 on its 2 μm base at every N_H).
+    #[default]
+    Spacing,
+    /// One ligand at the centroid of a fraction `adhesion.ligand_density` of the wall-facing elements (Coclite et al.
+    /// 2017's reading of ρ_L): the count follows the marker spacing (4 on the 2 μm base at N_H = 30, 6 at 45).
+    PerElement,
+}
+
 /// Bond-rate law (docs/model.md §7.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -29,7 +47,15 @@ pub enum RateLawKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct AdhesionConfig {
-    /// Fraction of particle base elements carrying a ligand `ρ_L` \[–\]; study: 0.5, accepted (0, 1].
+    /// Ligand placement: `spacing` (default, physical, grid-independent) or `per_element` (one ligand on a
+    /// fraction `ligand_density` of the elements).
+    pub ligand_placement: LigandPlacement,
+    /// Ligand spacing along the wall-facing surface \[m\] (`ligand_placement = "spacing"`); default
+    /// 2 μm/60 = 3.33·10⁻⁸, the study's N_L,0 = 60 ligands on its b = 2 μm base (docs/model.md §2.2: 120 elements of
+    /// 16.7 nm at ρ_L = 0.5). `N = round(L/spacing)` ligands at `(k + ½) L/N` along the surface of length `L`.
+    pub phys_ligand_spacing: f64,
+    /// Fraction of particle base elements carrying a ligand `ρ_L` \[–\] (`ligand_placement = "per_element"` only);
+    /// study: 0.5, accepted (0, 1].
     pub ligand_density: f64,
     /// Reference bond count `N_L,0` \[–\]; `N_L` is reported as bonds/N_L,0. Default: the initial bond count at
     /// this resolution (the study's 60 is its initial count at its unknown resolution, docs/model.md §2.2).
@@ -57,15 +83,19 @@ pub struct AdhesionConfig {
     /// slides along the wall without stretching its bonds (measured: the rigid adhering particle slides 0.34 H by
     /// t·u_max/H = 5 with all bonds intact). `anchored` ties each bond to the receptor under the ligand at formation
     /// (Hammer & Apte 1992 adhesive dynamics): length `|x_l − x_r|`, force along the bond, so sliding stretches
-    /// bonds and raises their rupture rate \[assumption: the study calls `y_l` the bond length\]. Measured at
-    /// N_H = 30: `anchored` pulls the rigid particle (gap 0.05Δx) into the wall at t·u_max/H ≈ 0.28 (a typed
-    /// contact error at step 14 983), because a tangentially stretched bond has a wall-ward component; hence not the default.
+    /// bonds and raises their rupture rate \[assumption: the study calls `y_l` the bond length\]. A tangentially
+    /// stretched anchored bond has a wall-ward component: measured at N_H = 30 with four per-element ligands and
+    /// the wall repulsion, it pulled the rigid particle (gap 0.05Δx) into the wall (a typed contact error); with the
+    /// default 60 ligands and either wall contact the run reaches t·u_max/H = 5 (N_L 1). Not the default because the
+    /// study reads `y_l` as the gap.
     pub bond_geometry: BondGeometryKind,
 }
 
 impl Default for AdhesionConfig {
     fn default() -> Self {
         Self {
+            ligand_placement: LigandPlacement::Spacing,
+            phys_ligand_spacing: STUDY_LIGAND_SPACING,
             ligand_density: 0.5,
             n_bonds_ref: None,
             sigma_tilde: 1.0,

@@ -28,7 +28,9 @@ mod run;
 mod train;
 mod validate;
 
-pub use adhesion::{AdhesionConfig, BondGeometryKind, RateLawKind};
+pub use adhesion::{
+    AdhesionConfig, BondGeometryKind, LigandPlacement, RateLawKind, STUDY_LIGAND_SPACING,
+};
 pub use cell::{BendingLaw, CellConfig, CellShape};
 pub use contact::{ContactConfig, RigidWallContact};
 pub use ibm::{
@@ -46,7 +48,7 @@ pub use particle::{ParticleConfig, ParticleMechanics, ParticleShape};
 pub use run::RunConfig;
 pub use train::TrainConfig;
 pub(crate) use validate::check_derived;
-pub use validate::{KINETIC_STEP_LIMIT, MEMBRANE_STABILITY_LIMIT, validate_name};
+pub use validate::{KINETIC_STEP_LIMIT, MAX_LIGANDS, MEMBRANE_STABILITY_LIMIT, validate_name};
 
 use crate::error::CasesError;
 use lbm_core::units::UnitConverter;

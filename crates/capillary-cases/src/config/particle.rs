@@ -106,6 +106,15 @@ impl ParticleConfig {
     pub fn phys_height(&self) -> f64 {
         self.aspect_ratio * self.phys_base
     }
+    /// Length of the wall-facing surface that carries ligands \[m\]: the base `b` of a rectangle; for a circle
+    /// of diameter `d = h` the arc whose tangent is within 60° of the wall, `π d/3` (the elements the scenes
+    /// select, docs/model.md §2.2).
+    pub fn phys_ligand_path_length(&self) -> f64 {
+        match self.shape {
+            ParticleShape::Rectangle => self.phys_base,
+            ParticleShape::Circle => std::f64::consts::PI * self.phys_height() / 3.0,
+        }
+    }
     /// Horizontal half-extent \[m\]: `b/2` (rectangle) or `h/2` (circle).
     pub fn phys_half_width(&self) -> f64 {
         match self.shape {

@@ -10,6 +10,10 @@ use lbm_core::units::UnitConverter;
 /// explicit vertex update is stable for `S < 1` (membrane crate, `membrane::integrator::STABILITY_LIMIT`).
 pub const MEMBRANE_STABILITY_LIMIT: f64 = 1.0;
 
+/// Upper bound on a particle's ligand count with `adhesion.ligand_placement = "spacing"` (each ligand costs a rate
+/// evaluation per step; the study's particle has 60).
+pub const MAX_LIGANDS: usize = 100_000;
+
 /// Upper bound on `k Δt` for the per-step bond probabilities `1 − exp(−k Δt)` \[assumption: keeps at most one
 /// event per site and step meaningful\].
 pub const KINETIC_STEP_LIMIT: f64 = 0.5;
@@ -643,6 +647,33 @@ impl SceneConfig {
             a.ligand_density > 0.0 && a.ligand_density <= 1.0,
             "in (0, 1]",
         )?;
+        if a.ligand_placement == LigandPlacement::Spacing {
+            if a.ligand_density != AdhesionConfig::default().ligand_density {
+                return Err(CasesError::range(
+                    "adhesion.ligand_density",
+                    sci(a.ligand_density),
+                    "applies to adhesion.ligand_placement = \"per_element\" only; with \"spacing\" (the default) \
+                     set adhesion.phys_ligand_spacing"
+                        .to_string(),
+                ));
+            }
+            check_pos("adhesion.phys_ligand_spacing", a.phys_ligand_spacing)?;
+            let l = p.phys_ligand_path_length();
+            let n = (l / a.phys_ligand_spacing).round();
+            check(
+                "adhesion.phys_ligand_spacing",
+                a.phys_ligand_spacing,
+                (1.0..=MAX_LIGANDS as f64).contains(&n),
+                &format!(
+                    "in [{:.4e}, {:.4e}] m: the particle's wall-facing surface of {:.4e} m would carry \
+                     round(L/spacing) = {} ligands, accepted 1 to {MAX_LIGANDS}",
+                    l / (MAX_LIGANDS as f64 + 0.49),
+                    l / 0.5,
+                    l,
+                    sci(n)
+                ),
+            )?;
+        }
         if let Some(n) = a.n_bonds_ref {
             check("adhesion.n_bonds_ref", n, n >= 1.0, ">= 1")?;
         }

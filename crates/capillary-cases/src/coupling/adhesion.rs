@@ -1,12 +1,12 @@
 //! Wall–particle bonds: [`AdhesionLink`] holds a [`adhesion_kinetics::BondPopulation`] with the configured rate
 //! law ([`AnyRateLaw`]), the receptor substrate (the lower wall `y = 0`) and the reference count `N_L,0`.
 
-use crate::config::{AdhesionConfig, RateLawKind};
+use crate::config::{AdhesionConfig, LigandPlacement, RateLawKind};
 use crate::error::CasesError;
 use crate::resolved::BondNumbers;
 use adhesion_kinetics::{
     AdhesionError, Bell, BondGeometry, BondPopulation, BondSpring, Dembo, KineticsMode,
-    KineticsOptions, LigandPattern, RateLaw, Substrate, ligands_from_density,
+    KineticsOptions, LigandPattern, RateLaw, Substrate, ligands_along_path, ligands_from_density,
 };
 use ibm_mls::{Pt2, Vec2};
 use lbm_core::units::UnitConverter;
@@ -60,7 +60,9 @@ pub struct AdhesionLink {
 impl AdhesionLink {
     /// Builds the population in lattice units: `σ_lu` from `σ̃`, `y_cr`, `λ` in Δx, rates × Δt, `k_BT` in lattice
     /// energy units (all through `conv`, as [`BondNumbers::new`] resolves them); ligands on `candidate_elements`
-    /// with density `ρ_L` (regular pattern, site at the element centroid, docs/model.md §2.2/§6.4); bonds in
+    /// (the wall-facing path, in chain order from one end): at the physical spacing `adhesion.phys_ligand_spacing`
+    /// along it (`ligand_placement = "spacing"`, [`ligands_along_path`]), or one at the centroid of a fraction
+    /// `ρ_L` of the elements (`"per_element"`, regular pattern, docs/model.md §2.2/§6.4); bonds in
     /// capture range at `vertices` start closed (docs/model.md §1.3.6). The receptor substrate is the line `y = wall_y` (0, or the virtual wall of a lifted
     /// soft particle, `particle.min_wall_gap`). The kinetic step limit is lifted (`max_k_dt = f64::MAX`): a rupture rate with
     /// `k Δt ≫ 1` breaks the bond within the step (P → 1), which is what the study's stretched bonds do
@@ -87,12 +89,19 @@ impl AdhesionLink {
                 Bell::new(b.k_f0, b.k_r0, b.gamma, b.k_bt).map_err(|e| phys("Bell law", e))?,
             ),
         };
-        let ligands = ligands_from_density(
-            candidate_elements,
-            cfg.ligand_density,
-            LigandPattern::Regular,
-            0.5,
-        )
+        let ligands = match cfg.ligand_placement {
+            LigandPlacement::Spacing => ligands_along_path(
+                vertices,
+                &candidate_elements,
+                conv.length_to_lattice(cfg.phys_ligand_spacing),
+            ),
+            LigandPlacement::PerElement => ligands_from_density(
+                candidate_elements,
+                cfg.ligand_density,
+                LigandPattern::Regular,
+                0.5,
+            ),
+        }
         .map_err(|e| phys("ligands", e))?;
         let substrate = Substrate::bottom(wall_y).map_err(|e| phys("substrate", e))?;
         let mut population = BondPopulation::new(

@@ -36,7 +36,8 @@ pub use stability::{
 };
 
 use crate::config::{
-    AdhesionConfig, BendingLaw, CellShape, ParticleMechanics, ParticleShape, SceneConfig,
+    AdhesionConfig, BendingLaw, CellShape, LigandPlacement, ParticleMechanics, ParticleShape,
+    SceneConfig,
 };
 use crate::error::CasesError;
 use groups::StudyGroups;
@@ -233,7 +234,7 @@ pub struct BondNumbers {
     pub elastic_over_thermal: f64,
     /// Substrate height: the lower wall or the lifted particle's virtual wall \[lu\].
     pub wall_y: f64,
-    /// Estimated ligand-bearing elements ([`ligand_count`]).
+    /// Estimated ligand count ([`ligand_count`]).
     pub ligands: usize,
     /// Reference bond count `N_L,0` of the table: `adhesion.n_bonds_ref` or the estimate (the run uses the
     /// initial bond count when unset).
@@ -318,18 +319,25 @@ pub fn particle_estimate(cfg: &SceneConfig, conv: &UnitConverter) -> Option<Body
     Some(BodyEstimate::new(a, per, p.marker_spacing))
 }
 
-/// Number of ligand-bearing base elements: `round(ρ_L × base elements)` (rectangle: elements on the base edge;
-/// circle: elements within `y_cr` of the wall at rest are counted the same way, i.e. the lower 1/4 of the outline)
-/// \[assumption, docs/model.md §2.2\].
+/// Number of ligands on the particle (estimate before the bodies are built). `adhesion.ligand_placement =
+/// "spacing"`: `round(L/spacing)` with `L` the wall-facing length ([`ParticleConfig::phys_ligand_path_length`]),
+/// independent of the grid (60 for the study's 2 μm base); `"per_element"`: `round(ρ_L × base elements)`
+/// (rectangle: elements on the base edge; circle: the lower 1/4 of the outline) \[assumption, docs/model.md §2.2\].
+///
+/// [`ParticleConfig::phys_ligand_path_length`]: crate::config::ParticleConfig::phys_ligand_path_length
 pub fn ligand_count(cfg: &SceneConfig, conv: &UnitConverter) -> usize {
     let (Some(p), Some(est)) = (cfg.particle.as_ref(), particle_estimate(cfg, conv)) else {
         return 0;
     };
+    let a = cfg.adhesion_or_default();
+    if a.ligand_placement == LigandPlacement::Spacing {
+        return (p.phys_ligand_path_length() / a.phys_ligand_spacing).round() as usize;
+    }
     let base_elems = match p.shape {
         ParticleShape::Rectangle => conv.length_to_lattice(p.phys_base) / est.ds,
         ParticleShape::Circle => est.n_vertices as f64 / 4.0,
     };
-    (cfg.adhesion_or_default().ligand_density * base_elems).round() as usize
+    (a.ligand_density * base_elems).round() as usize
 }
 
 /// Grid size `(nx, ny) = (round(L/Δx) + 1, N_H + 1)` (on-node walls).

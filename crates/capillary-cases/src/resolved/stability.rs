@@ -59,6 +59,13 @@ pub fn stability_numbers(
     Ok(Resolved::compute(cfg, *conv)?.stability)
 }
 
+/// Wall-facing (ligand-bearing) length of the configured particle \[m\], 0 without one.
+fn cfg_particle_path(cfg: &SceneConfig) -> f64 {
+    cfg.particle
+        .as_ref()
+        .map_or(0.0, |p| p.phys_ligand_path_length())
+}
+
 pub(super) fn numbers(
     cfg: &SceneConfig,
     conv: &UnitConverter,
@@ -165,9 +172,16 @@ pub(super) fn numbers(
                 remedy: "lower adhesion.phys_k_r0 or adhesion.kf_over_kr0, or refine lattice.n_h",
                 enforced: true,
             });
-            // soft: one bond on a vertex of mass m_v; rigid: all ligands in parallel on the body mass
+            // soft: the bonds on a vertex of mass m_v (the ligands on one element length ds, at least one);
+            // rigid: all ligands in parallel on the body mass
+            let path = conv.length_to_lattice(cfg_particle_path(cfg));
+            let per_vertex = if path > 0.0 {
+                (b.ligands as f64 * est.ds / path).max(1.0)
+            } else {
+                1.0
+            };
             let (stiff, mass) = match p.mechanics {
-                ParticleMechanics::Soft => (b.sigma, m_v),
+                ParticleMechanics::Soft => (b.sigma * per_vertex, m_v),
                 _ => (
                     b.sigma * b.ligands.max(1) as f64,
                     p.density_ratio * est.area,
