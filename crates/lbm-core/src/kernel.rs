@@ -8,11 +8,17 @@
 //! * even step: `f_q = s[q][i]`, collide, `s[q̄][i] = f*_q`;
 //! * odd step:  `f_q = s[q̄][i]`, collide, `s[q][i] = f*_q`, with `s[k]` the row `j + e_k,y` of
 //!   array k shifted by `e_k,x`.
+//!
+//! [`row`] and [`moments_row`] are `#[inline(always)]`, as is every helper they call (collision,
+//! forcing source, equilibrium), so each entry below compiles its own copy of the whole loop with
+//! its own target features: [`row_for`] and [`moments_row_for`] run the copy selected by
+//! [`Isa`](crate::simd::Isa) (see [`Simd`](crate::Simd); same source, bitwise identical results).
 
 use crate::Vec2;
 use crate::collision::Collision;
 use crate::d2q9::Q;
 use crate::forcing::Forcing;
+use crate::simd::Isa;
 
 /// Nodes per cache line of f64 (64 B).
 const LINE: usize = 8;
@@ -200,5 +206,92 @@ pub(crate) fn moments_row<F: Forcing, const SWAPPED: bool>(
             (jx + F::VELOCITY_SHIFT * fx) * inv,
             (jy + F::VELOCITY_SHIFT * fy) * inv,
         );
+    }
+}
+
+/// [`row`] compiled with AVX2 and FMA, whatever the build's target features: `mul_add` becomes
+/// `vfmadd…pd` and the loop is vectorised over 4 nodes. Safe to call only on a CPU with both
+/// features, which [`Isa::Avx2Fma`] attests.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[allow(clippy::too_many_arguments)]
+fn row_avx2_fma<C: Collision, F: Forcing, const ODD: bool, const PREFETCH: bool>(
+    collision: &C,
+    s0: &mut [f64],
+    s1: &mut [f64],
+    s2: &mut [f64],
+    s3: &mut [f64],
+    s4: &mut [f64],
+    s5: &mut [f64],
+    s6: &mut [f64],
+    s7: &mut [f64],
+    s8: &mut [f64],
+    force: &[Vec2],
+) {
+    row::<C, F, ODD, PREFETCH>(collision, s0, s1, s2, s3, s4, s5, s6, s7, s8, force);
+}
+
+/// [`moments_row`] compiled with AVX2 and FMA (see [`row_avx2_fma`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn moments_row_avx2_fma<F: Forcing, const SWAPPED: bool>(
+    s: [&[f64]; Q],
+    force: &[Vec2],
+    rho: &mut [f64],
+    u: &mut [Vec2],
+) {
+    moments_row::<F, SWAPPED>(s, force, rho, u);
+}
+
+/// [`row`] in the copy selected by `isa` (arguments as for [`row`]).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn row_for<C: Collision, F: Forcing, const ODD: bool, const PREFETCH: bool>(
+    isa: Isa,
+    collision: &C,
+    s0: &mut [f64],
+    s1: &mut [f64],
+    s2: &mut [f64],
+    s3: &mut [f64],
+    s4: &mut [f64],
+    s5: &mut [f64],
+    s6: &mut [f64],
+    s7: &mut [f64],
+    s8: &mut [f64],
+    force: &[Vec2],
+) {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: `row_avx2_fma` is `unsafe` to call only through its `target_feature(enable =
+        // "avx2,fma")` attribute; `Isa::Avx2Fma` is constructed only by `Isa::select` after
+        // `is_x86_feature_detected!` reported both AVX2 and FMA on this CPU.
+        Isa::Avx2Fma => unsafe {
+            row_avx2_fma::<C, F, ODD, PREFETCH>(
+                collision, s0, s1, s2, s3, s4, s5, s6, s7, s8, force,
+            )
+        },
+        Isa::Baseline => {
+            row::<C, F, ODD, PREFETCH>(collision, s0, s1, s2, s3, s4, s5, s6, s7, s8, force)
+        }
+    }
+}
+
+/// [`moments_row`] in the copy selected by `isa` (arguments as for [`moments_row`]).
+#[inline(always)]
+pub(crate) fn moments_row_for<F: Forcing, const SWAPPED: bool>(
+    isa: Isa,
+    s: [&[f64]; Q],
+    force: &[Vec2],
+    rho: &mut [f64],
+    u: &mut [Vec2],
+) {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: as in `row_for`: the target features of `moments_row_avx2_fma` (AVX2, FMA)
+        // were detected on this CPU before `Isa::Avx2Fma` was constructed.
+        Isa::Avx2Fma => unsafe { moments_row_avx2_fma::<F, SWAPPED>(s, force, rho, u) },
+        Isa::Baseline => moments_row::<F, SWAPPED>(s, force, rho, u),
     }
 }

@@ -18,7 +18,9 @@
 //!   rows and parallel over rows with rayon ([`Threads`]); 144 B of memory traffic per node update,
 //!   no allocation per step; serial and parallel runs are bitwise identical. On Linux the
 //!   population storage asks for transparent huge pages, and large lattices are streamed with
-//!   software prefetches ([`Solver::set_prefetch_min_bytes`]); both change no value.
+//!   software prefetches ([`Solver::set_prefetch_min_bytes`]); both change no value. The cell
+//!   loops pick their instruction set at run time ([`Simd`]: AVX2 + FMA on x86-64 CPUs that have
+//!   them, whatever the build flags), with bitwise identical results.
 //! * **Macroscopic fields**: density, pressure, velocity, deviatoric stress from the
 //!   non-equilibrium populations (with the force correction).
 //! * **Errors** ([`LbmError`]): τ out of range, Mach number too high, density outside the weakly
@@ -67,6 +69,7 @@ pub mod forcing;
 mod kernel;
 mod lattice;
 mod parallel;
+mod simd;
 mod solver;
 pub mod units;
 
@@ -76,6 +79,7 @@ pub use field::PdfField;
 pub use forcing::{Forcing, Guo, NoForce};
 pub use lattice::Lattice;
 pub use parallel::Threads;
+pub use simd::Simd;
 pub use solver::{
     DEFAULT_CHECK_INTERVAL, DEFAULT_DENSITY_LIMIT, DEFAULT_MACH_LIMIT, DEFAULT_PARALLEL_MIN_NODES,
     DEFAULT_PREFETCH_MIN_BYTES, Solver, SolverState,

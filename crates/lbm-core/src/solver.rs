@@ -6,6 +6,7 @@ use crate::d2q9::{C, CS2, Q, equilibrium};
 use crate::field::X0;
 use crate::forcing::Forcing;
 use crate::kernel;
+use crate::simd::{Isa, Simd};
 use crate::{Lattice, LbmError, PdfField, Threads, Vec2};
 use nalgebra::Matrix2;
 
@@ -92,6 +93,8 @@ pub struct Solver<C: Collision, F: Forcing> {
     parallel_min_nodes: usize,
     prefetch_min_bytes: usize,
     boundary_stability_check: bool,
+    simd: Simd,
+    isa: Isa,
 }
 
 impl<C: Collision, F: Forcing> std::fmt::Debug for Solver<C, F> {
@@ -151,6 +154,8 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             parallel_min_nodes: DEFAULT_PARALLEL_MIN_NODES,
             prefetch_min_bytes: DEFAULT_PREFETCH_MIN_BYTES,
             boundary_stability_check: true,
+            simd: Simd::Auto,
+            isa: Isa::select(Simd::Auto),
         };
         s.initialize_equilibrium(|_, _| (1.0, Vec2::zeros()))?;
         Ok(s)
@@ -165,6 +170,35 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     /// Change the thread choice.
     pub fn set_threads(&mut self, threads: Threads) {
         self.threads = threads;
+    }
+
+    /// Choose the compiled copy of the cell loops (default [`Simd::Auto`]: AVX2 + FMA when the
+    /// CPU has them, detected here once). The formulas are the same in every copy and results
+    /// are bitwise identical ([`Simd`]); [`Solver::kernel_isa`] tells which copy runs.
+    pub fn with_simd(mut self, simd: Simd) -> Self {
+        self.set_simd(simd);
+        self
+    }
+
+    /// Change the choice of [`Solver::with_simd`] (the CPU is queried again).
+    pub fn set_simd(&mut self, simd: Simd) {
+        self.simd = simd;
+        self.isa = Isa::select(simd);
+    }
+
+    /// The choice of compiled copy, as requested ([`Solver::with_simd`]).
+    pub fn simd(&self) -> Simd {
+        self.simd
+    }
+
+    /// The instruction set of the copy of the cell loops that actually runs, for provenance:
+    /// `"avx2+fma"` (the copy [`Simd::Auto`] selects on x86-64 CPUs with AVX2 and FMA, or the
+    /// build's copy when the build enables both, e.g. `-C target-cpu=native` on such a CPU),
+    /// `"avx512f+fma"` or `"fma"` (the build's copy, by the build's target features), or
+    /// `"baseline"` (the build's copy without FMA: on x86-64 SSE2, each `mul_add` a math-library
+    /// call).
+    pub fn kernel_isa(&self) -> &'static str {
+        self.isa.name()
     }
 
     /// Lattices with fewer nodes than this run their cell loops serially even with
@@ -495,12 +529,14 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         };
         let o: [(usize, usize); Q] = std::array::from_fn(off);
         let collision = self.collision;
+        let isa = self.isa;
         let threads = self.effective_threads();
         let [d0, d1, d2, d3, d4, d5, d6, d7, d8] = self.pdfs.arrays_mut();
         let force = &self.force;
         macro_rules! call {
             ($r0:expr, $r1:expr, $r2:expr, $r3:expr, $r4:expr, $r5:expr, $r6:expr, $r7:expr, $r8:expr, $fr:expr) => {
-                kernel::row::<C, F, ODD, PREFETCH>(
+                kernel::row_for::<C, F, ODD, PREFETCH>(
+                    isa,
                     &collision,
                     &mut $r0[o[0].1..o[0].1 + nx],
                     &mut $r1[o[1].1..o[1].1 + nx],
@@ -592,6 +628,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     fn compute_macroscopic_impl<const SWAPPED: bool>(&mut self) {
         let nx = self.lattice.nx;
         let w = self.pdfs.stride();
+        let isa = self.isa;
         let threads = self.effective_threads();
         let data = self.pdfs.arrays();
         let force = &self.force;
@@ -612,7 +649,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             } else {
                 &force[..0]
             };
-            kernel::moments_row::<F, SWAPPED>(row_slices(j), fr, rr, ur);
+            kernel::moments_row_for::<F, SWAPPED>(isa, row_slices(j), fr, rr, ur);
         };
         match threads {
             Threads::Serial => {
