@@ -15,7 +15,10 @@
 /// workspace's docs/performance.md, "Builds without target-cpu=native"). [`Simd::Auto`], the
 /// default, detects AVX2 and FMA once and runs a second copy of the loops compiled with those
 /// features (`vfmadd…pd` on 256-bit vectors), so that a plain `cargo build --release` runs as fast
-/// as a `-C target-cpu=native` build. Nothing is to be configured.
+/// as a `-C target-cpu=native` build (measured on an AVX2 CPU: 0.97–0.98 of its speed, within the
+/// noise, against 0.13 without the dispatch). Nothing is to be configured. Not covered: 512-bit
+/// vectors, which only a build for an AVX-512 CPU uses (`-C target-cpu=native -C
+/// target-feature=-prefer-256-bit`, as the capillary workspace builds).
 ///
 /// # Results do not depend on the choice
 /// Every copy is compiled from the same source: the formulas are unchanged and nothing is
