@@ -33,7 +33,7 @@ use crate::coupling::kernel::SceneKernel;
 use crate::coupling::membrane::{MembraneBody, MembraneCoupling};
 use crate::error::CasesError;
 use ibm_mls::{Ibm, IbmConfig, Pt2, Spreading, Vec2};
-use lbm_core::boundary::{Edge, ZouHePressure, ZouHeVelocity, ZouHeWall};
+use lbm_core::boundary::{ConvectiveOutflow, Edge, ZouHePressure, ZouHeVelocity, ZouHeWall};
 use lbm_core::{Lattice, Threads};
 use membrane::{AreaPenalty, IntegratorParams, Membrane, Mesh, StiffnessConvention, Stretching};
 use rigid_body::{BodyKind, RigidBody2, Shape2};
@@ -53,6 +53,23 @@ pub enum ChannelDrive {
     Couette {
         /// Speed of each wall \[lu\]: finite, `|wall_speed| ≤ 0.1` (Ma ≤ 0.17, the low-Mach limit of the scenes).
         wall_speed: f64,
+    },
+}
+
+/// The outlet (east edge) of an open channel ([`ChannelDrive::Inlet`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
+pub enum Outlet {
+    /// Zou–He pressure outlet, `ρ = 1` uniform across the edge (default; pins the absolute pressure).
+    #[default]
+    Pressure,
+    /// lbm-core's convective (radiation) outflow `∂f/∂t + U ∂f/∂n = 0` for the unknown populations
+    /// ([`lbm_core::boundary::ConvectiveOutflow`], Orlanski 1976, Yang 2013) with convection speed `speed` \[lu\]
+    /// (e.g. the mean outflow velocity): vortices leave without the uniform pressure the Zou–He outlet imposes;
+    /// the density level is then set by the start-up history.
+    Convective {
+        /// Convection speed U \[lu\], finite and > 0.
+        speed: f64,
     },
 }
 
@@ -85,6 +102,7 @@ pub struct ChannelBuilder {
     u_max: f64,
     collision: CollisionKind,
     drive: ChannelDrive,
+    outlet: Outlet,
     threads: Option<Threads>,
     kernel: KernelKind,
     ibm: IbmConfig,
@@ -115,6 +133,7 @@ impl ChannelBuilder {
             u_max,
             collision: CollisionKind::Bgk,
             drive: ChannelDrive::Inlet,
+            outlet: Outlet::Pressure,
             threads: None,
             kernel: KernelKind::default(),
             ibm: IbmConfig::default(),
@@ -134,6 +153,13 @@ impl ChannelBuilder {
     #[must_use]
     pub fn collision(mut self, c: CollisionKind) -> Self {
         self.collision = c;
+        self
+    }
+
+    /// The outlet of the open channel (default [`Outlet::Pressure`]; ignored when the channel is periodic).
+    #[must_use]
+    pub fn outlet(mut self, o: Outlet) -> Self {
+        self.outlet = o;
         self
     }
 
@@ -287,9 +313,14 @@ impl ChannelBuilder {
                     &lattice,
                 )))
                 .map_err(fl)?;
-            fluid
-                .add_boundary(Box::new(ZouHePressure::new(Edge::East, 1.0)))
-                .map_err(fl)?;
+            match self.outlet {
+                Outlet::Pressure => fluid
+                    .add_boundary(Box::new(ZouHePressure::new(Edge::East, 1.0)))
+                    .map_err(fl)?,
+                Outlet::Convective { speed } => fluid
+                    .add_boundary(Box::new(ConvectiveOutflow::new(Edge::East, speed)))
+                    .map_err(fl)?,
+            };
         }
         let h = self.width();
         let uw = couette.unwrap_or(0.0);

@@ -13,7 +13,7 @@
 //! shedding. St from the mean period between up-crossings of c_L through its mean over the last `window` D/Ū;
 //! c_D,max and c_L,max are the maxima over that window.
 
-use capillary_cases::builder::ChannelBuilder;
+use capillary_cases::builder::{ChannelBuilder, Outlet};
 use capillary_cases::config::{KernelKind, LoadMethod, SpreadingKind};
 use capillary_cases::coupler::{BodyRole, Coupler, CouplingSettings, WallContact};
 use capillary_cases::coupling::fluid::CollisionKind;
@@ -45,6 +45,8 @@ struct Case {
     probe_contour: bool,
     /// Channel length \[D\] (the benchmark's 22).
     length: usize,
+    /// Outlet: Zou–He pressure (default) or convective at the mean velocity.
+    convective_outlet: bool,
 }
 
 impl Case {
@@ -61,6 +63,7 @@ impl Case {
             window: 30.0,
             probe_contour: false,
             length: 22,
+            convective_outlet: false,
         }
     }
 }
@@ -100,6 +103,13 @@ fn build(case: &Case) -> Coupler {
     settings.probe_distance = 1.2;
     ChannelBuilder::new(nx, ny, 3.0 * nu + 0.5, u_max)
         .collision(case.collision)
+        .outlet(if case.convective_outlet {
+            Outlet::Convective {
+                speed: case.u_mean,
+            }
+        } else {
+            Outlet::Pressure
+        })
         .ibm(
             KernelKind::MlsExponential,
             SpreadingKind::Plain,
@@ -184,13 +194,15 @@ fn run(case: &Case) -> Outcome {
         reaction_before,
     };
     println!(
-        "2D-2 N_D = {} (Ū {:.4}, r_d {}, {} iterations, {:?}): {} steps, {:.0} s; reaction: c_D,max {:.4}, \
+        "2D-2 N_D = {} (Ū {:.4}, r_d {}, {} iterations, {:?}, {} D, convective outlet {}): {} steps, {:.0} s; reaction: c_D,max {:.4}, \
          c_L,max {:.4}, c_L,min {:.4}, St {:.4} ({} periods); window before: c_D,max {:.4}, c_L,max {:.4}, St {:.4}{}",
         case.n_d,
         case.u_mean,
         case.retraction,
         case.iterations,
         case.collision,
+        case.length,
+        case.convective_outlet,
         steps,
         t0.elapsed().as_secs_f64(),
         reaction.cd_max,
@@ -361,6 +373,7 @@ fn explore() {
         case.collision = CollisionKind::Bgk;
     }
     case.probe_contour = std::env::var("CONTOUR").is_ok();
+    case.convective_outlet = std::env::var("CONVECTIVE").is_ok();
     if let Some(l) = std::env::var("LX").ok().and_then(|s| s.parse().ok()) {
         case.length = l;
     }
