@@ -25,11 +25,13 @@
 //!   than at u_max = 0.05 at the same N_D (compressibility, measured at N_D = 20 and 40). Measured figures and
 //!   their discussion: ibm-mls's VALIDATION.md §5.
 
+mod support;
 use capillary_cases::builder::ChannelBuilder;
 use capillary_cases::config::{KernelKind, LoadMethod, SpreadingKind};
 use capillary_cases::coupler::{BodyRole, Coupler, CouplingSettings, WallContact};
 use ibm_mls::{GridShape, GridView, ProbeIntegration, Pt2, RETRACTION_MLS_EXPONENTIAL, Vec2};
 use rigid_body::{BodyKind, RigidBody2, Shape2};
+use support::richardson;
 
 /// Centre of C_D ∈ [5.57, 5.59] (Schäfer & Turek 1996).
 const CD_REF: f64 = 5.58;
@@ -331,32 +333,6 @@ fn check_pin(what: &str, o: &Outcome, got: f64, pin: f64, band: f64) {
         o.n_d,
         100.0 * band
     );
-}
-
-/// Richardson extrapolation from three resolutions n1 < n2 < n3 of c(n) ≈ c∞ + a n^(−p): (c∞, p), p by bisection
-/// on (c1 − c2)/(c2 − c3) in [0.1, 6]; `None` if the sequence is not monotone (no asymptotic range).
-fn richardson(n: [f64; 3], c: [f64; 3]) -> Option<(f64, f64)> {
-    let (d12, d23) = (c[0] - c[1], c[1] - c[2]);
-    if d12 * d23 <= 0.0 {
-        return None;
-    }
-    let target = d12 / d23;
-    let f = |p: f64| (n[0].powf(-p) - n[1].powf(-p)) / (n[1].powf(-p) - n[2].powf(-p)) - target;
-    let (mut lo, mut hi) = (0.1, 6.0);
-    if f(lo) * f(hi) > 0.0 {
-        return None;
-    }
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if f(lo) * f(mid) <= 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let p = 0.5 * (lo + hi);
-    let a = d23 / (n[1].powf(-p) - n[2].powf(-p));
-    Some((c[2] - a * n[2].powf(-p), p))
 }
 
 /// The target at the finest resolution CI affords, with the markers retracted by r_d = 0.5 Δx in diffusive

@@ -13,12 +13,14 @@
 //! shedding. St from the mean period between up-crossings of c_L through its mean over the last `window` D/Ū;
 //! c_D,max and c_L,max are the maxima over that window.
 
+mod support;
 use capillary_cases::builder::{ChannelBuilder, Outlet};
 use capillary_cases::config::{KernelKind, LoadMethod, SpreadingKind};
 use capillary_cases::coupler::{BodyRole, Coupler, CouplingSettings, WallContact};
 use capillary_cases::coupling::fluid::CollisionKind;
 use ibm_mls::{ProbeIntegration, Pt2, RETRACTION_MLS_EXPONENTIAL, Vec2};
 use rigid_body::{BodyKind, RigidBody2, Shape2};
+use support::richardson;
 
 /// c_D,max ∈ [3.22, 3.24] (Schäfer & Turek 1996).
 const CD_MAX: [f64; 2] = [3.22, 3.24];
@@ -104,9 +106,7 @@ fn build(case: &Case) -> Coupler {
     ChannelBuilder::new(nx, ny, 3.0 * nu + 0.5, u_max)
         .collision(case.collision)
         .outlet(if case.convective_outlet {
-            Outlet::Convective {
-                speed: case.u_mean,
-            }
+            Outlet::Convective { speed: case.u_mean }
         } else {
             Outlet::Pressure
         })
@@ -246,31 +246,6 @@ fn check_periodic(o: &Outcome, tol: f64, tol_cd: f64) {
             o.case.n_d
         );
     }
-}
-
-/// Richardson extrapolation of three levels `c` at resolutions `n` (observed order p from the three): (limit, p).
-fn richardson(n: [f64; 3], c: [f64; 3]) -> Option<(f64, f64)> {
-    let (d12, d23) = (c[0] - c[1], c[1] - c[2]);
-    if d12 * d23 <= 0.0 {
-        return None;
-    }
-    let target = d12 / d23;
-    let f = |p: f64| (n[0].powf(-p) - n[1].powf(-p)) / (n[1].powf(-p) - n[2].powf(-p)) - target;
-    let (mut lo, mut hi) = (0.1, 8.0);
-    if f(lo) * f(hi) > 0.0 {
-        return None;
-    }
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if f(lo) * f(mid) <= 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let p = 0.5 * (lo + hi);
-    let a = d23 / (n[1].powf(-p) - n[2].powf(-p));
-    Some((c[2] - a * n[2].powf(-p), p))
 }
 
 /// N_D = 20 in CI: the shedding is periodic, St within 3 % of the benchmark's band centre (measured +2.0 %), and

@@ -1,6 +1,8 @@
 //! The accuracy/cost knobs of a scene configuration reach the physics: collision operator, IB kernel, forcing
 //! iterations, spreading, load method, and the soft particle's numerical lift (config.rs docs).
 
+mod support;
+
 use capillary_cases::config::{KernelKind, LoadMethod, ParticleMechanics, SceneConfig};
 use capillary_cases::coupling::fluid::{CollisionKind, Fluid};
 use capillary_cases::coupling::kernel::SceneKernel;
@@ -19,17 +21,7 @@ fn soft_cfg() -> SceneConfig {
 }
 
 fn cfg_from(text: &str, edit: &str) -> SceneConfig {
-    let mut base: toml::Table = toml::from_str(text).unwrap();
-    let over: toml::Table = toml::from_str(edit).unwrap();
-    for (k, v) in over {
-        match (base.get_mut(&k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => b.extend(o),
-            (_, v) => {
-                base.insert(k, v);
-            }
-        }
-    }
-    SceneConfig::from_toml_str(&toml::to_string(&base).unwrap(), "<test>").unwrap()
+    SceneConfig::from_toml_str(&support::merged_toml(text, edit), "<test>").unwrap()
 }
 
 #[test]

@@ -2,23 +2,15 @@
 //! the same physical sites at every N_H, all bound at the start; the former per-element reading keeps its
 //! grid-dependent count; bad spacings are refused naming the field.
 
+mod support;
+
 use capillary_cases::config::SceneConfig;
 use capillary_cases::error::CasesError;
 use capillary_cases::scene::{BuildOptions, Scene};
 
 fn cfg(scene: &str, edit: &str) -> Result<SceneConfig, CasesError> {
     let e = capillary_cases::scenes::find(scene).unwrap();
-    let mut base: toml::Table = toml::from_str(e.toml).unwrap();
-    let over: toml::Table = toml::from_str(edit).unwrap();
-    for (k, v) in over {
-        match (base.get_mut(&k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => b.extend(o),
-            (_, v) => {
-                base.insert(k, v);
-            }
-        }
-    }
-    let c = SceneConfig::from_toml_str(&toml::to_string(&base).unwrap(), "<test>")?;
+    let c = SceneConfig::from_toml_str(&support::merged_toml(e.toml, edit), "<test>")?;
     c.validate()?;
     Ok(c)
 }
