@@ -274,7 +274,8 @@ fn schafer_turek_2d2_sheds_periodically_at_n_d_20() {
 /// N_D = 30 on; the errors of c_L,max and c_D,max fall monotonically; each level and the Richardson limit of c_L,max
 /// pinned at their measured values. Measured (22 December 2026): c_L,max 0.8146 / 0.9132 / 0.9453, Richardson limit
 /// 0.982 (observed order 2.2) — 1.8 % below the band's centre, outside [0.99, 1.01]; c_D,max 3.163 / 3.202 / 3.206,
-/// 0.5 % below [3.22, 3.24]; St 0.3059 / 0.3042 / 0.3038 (docs/validation.md discusses the remaining gap).
+/// 0.5 % below [3.22, 3.24]; St 0.3059 / 0.3042 / 0.3038. The limit is not established: without the retraction the
+/// lift is 0.9836 at N_D = 40 and still rising (docs/validation.md); the pins are regressions, not a converged value.
 #[test]
 #[ignore = "N_D = 20, 30 and 40 to 120 D/U: about 15 minutes in release on 2 shared cores"]
 fn schafer_turek_2d2_ladder_converges() {
