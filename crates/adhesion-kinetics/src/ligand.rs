@@ -146,8 +146,8 @@ pub fn ligands_from_density(
 ///
 /// `elements` is the path in the order it is walked (consecutive elements of the chain, e.g. a particle's base
 /// from one corner to the other); each ligand is placed on the element containing `s_k`, at the fraction of its
-/// length there ([`Ligand::site`], [`Ligand::spread`]), so an element longer than the spacing carries several
-/// ligands and one shorter carries none. This makes the ligand count and positions a property of the surface, not
+/// length there ([`Ligand::site`]; its bond force goes to the element's two vertices with the same linear
+/// weights), so an element longer than the spacing carries several ligands and one shorter carries none. This makes the ligand count and positions a property of the surface, not
 /// of the marker spacing: on a straight base whose corners are vertices the sites are at `(k + ½) b/N` from the
 /// first corner for every discretisation of the base \[docs/model.md §2.2: the study's N_L,0 = 60 ligands on its
 /// 2 μm base, 33.3 nm apart\]. Element `e` joins vertex `e` to vertex `(e + 1) mod n`. Zero-length elements carry
