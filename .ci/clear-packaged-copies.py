@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Remove cargo's extracted copies of this workspace's packages (registry/src/*/<name>-<version> and
 registry/cache/*/<name>-<version>.crate) so that `cargo publish --dry-run` verifies each crate against the sibling
-packages built from this tree, not against copies left by an earlier run in a persistent cargo home."""
+packages built from this tree, not against copies left by an earlier run in a persistent cargo home. Also removes the
+target directory's `package/` folder: cargo treats registry packages as immutable, so the dependencies it compiled
+there for an earlier dry-run are reused even when the packaged sources changed."""
 import glob
 import json
 import os
@@ -26,4 +28,8 @@ for pkg in meta["packages"]:
     for f in glob.glob(os.path.join(home, "registry", "cache", "*", stem + ".crate")):
         os.remove(f)
         removed += 1
+package_dir = os.path.join(meta["target_directory"], "package")
+if os.path.isdir(package_dir):
+    shutil.rmtree(package_dir)
+    removed += 1
 print(f"cleared {removed} packaged copies of {len(meta['packages'])} workspace packages from {home}/registry")
