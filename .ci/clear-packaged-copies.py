@@ -2,8 +2,9 @@
 """Remove cargo's extracted copies of this workspace's packages (registry/src/*/<name>-<version> and
 registry/cache/*/<name>-<version>.crate) so that `cargo publish --dry-run` verifies each crate against the sibling
 packages built from this tree, not against copies left by an earlier run in a persistent cargo home. Also removes the
-target directory's `package/` folder: cargo treats registry packages as immutable, so the dependencies it compiled
-there for an earlier dry-run are reused even when the packaged sources changed."""
+target directory's `package/` folder and the dev-profile fingerprints of these packages: cargo treats registry
+packages as immutable, so the copies it compiled for an earlier dry-run (in `target/debug`) are reused even when
+the packaged sources changed."""
 import glob
 import json
 import os
@@ -28,8 +29,12 @@ for pkg in meta["packages"]:
     for f in glob.glob(os.path.join(home, "registry", "cache", "*", stem + ".crate")):
         os.remove(f)
         removed += 1
+for pkg in meta["packages"]:
+    for d in glob.glob(os.path.join(meta["target_directory"], "debug", ".fingerprint", pkg["name"] + "-*")):
+        shutil.rmtree(d)
+        removed += 1
 package_dir = os.path.join(meta["target_directory"], "package")
 if os.path.isdir(package_dir):
     shutil.rmtree(package_dir)
     removed += 1
-print(f"cleared {removed} packaged copies of {len(meta['packages'])} workspace packages from {home}/registry")
+print(f"cleared {removed} stale packaged copies and fingerprints of {len(meta['packages'])} workspace packages")
