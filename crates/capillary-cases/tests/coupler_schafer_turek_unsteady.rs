@@ -326,7 +326,7 @@ fn schafer_turek_2d2_ladder_converges() {
 }
 
 #[test]
-#[ignore = "exploration ladder, prints only"]
+#[ignore = "one run with the settings of the environment (ND, UMEAN, RD, ITER, LX, TEND, CONTOUR, CONVECTIVE, BGK): 20 s to 1 h"]
 fn explore() {
     let n: usize = std::env::var("ND")
         .ok()
@@ -359,5 +359,13 @@ fn explore() {
         rel(o.reaction.cd_max, CD_MAX),
         rel(o.reaction.cl_max, CL_MAX),
         rel(o.reaction.st, ST)
+    );
+    // every setting explored sheds periodically with a Strouhal number near the benchmark's (all measured
+    // within 3 %, docs/validation.md); a setting that does not is reported as a failure, not printed
+    check_periodic(&o, 1e-2, 3e-2);
+    assert!(
+        rel(o.reaction.st, ST).abs() < 0.05,
+        "St {:.4} more than 5 % off the centre of [0.295, 0.305] (Schäfer & Turek 1996)",
+        o.reaction.st
     );
 }
