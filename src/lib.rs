@@ -19,6 +19,7 @@
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod atlas;
+pub mod cluster;
 
 /// The model document, `docs/model.md`: every formula the crates implement, the study's parameters and each
 /// assumption made where the study is silent, with references. The crate docs cite it by section

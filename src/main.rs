@@ -116,6 +116,35 @@ enum Command {
         /// Cases run at once (default: sweep file's parallel_cases, else the number of cores).
         #[arg(long)]
         jobs: Option<usize>,
+        #[command(flatten)]
+        slurm: SlurmArgs,
+    },
+    /// Swept-off phase diagram (default: the embedded small example): per row of a 2D parameter plane, the
+    /// boundary between attached and swept-off particles on the search axis, by bisection with seed repeats.
+    /// Writes phase.csv, boundary.csv, phase.json and phase.{png,svg} in --out, every run under runs/; finished
+    /// runs are reused (rerun to resume). See docs/phase-diagram.md.
+    Phase {
+        /// Phase TOML file (see docs/phase-diagram.md; `capillary_cases::phase`).
+        phase: Option<PathBuf>,
+        /// Output directory (default: out/<phase name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs at once on this machine (default: the file's parallel_runs, else the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        #[command(flatten)]
+        slurm: SlurmArgs,
+    },
+    /// One case of a Slurm array round (run by the array's batch script; see docs/cluster.md).
+    #[command(hide = true)]
+    Task {
+        /// The round's tasks.txt (one case TOML path per line).
+        list: PathBuf,
+        /// Line of the list (the array task id).
+        index: usize,
+        /// Directory holding the run directories.
+        #[arg(long)]
+        runs: PathBuf,
     },
     /// Redraw the figures of a run or sweep directory from its files (timeseries.csv, config.toml, shapes.json):
     /// a run's timeseries.{png,svg} and shapes.{png,svg}; a sweep's case figures (Cell Alone baseline),
@@ -163,6 +192,58 @@ enum Command {
         #[arg(long, num_args = 1..)]
         from_csv: Vec<PathBuf>,
     },
+}
+
+/// Running cases as Slurm job arrays (docs/cluster.md).
+#[derive(clap::Args, Debug, Clone, Default)]
+struct SlurmArgs {
+    /// Run the cases as Slurm job arrays instead of on this machine (sbatch and squeue on PATH, the output
+    /// directory on a file system the nodes share; see docs/cluster.md).
+    #[arg(long)]
+    slurm: bool,
+    /// Slurm partition (default: the cluster's default).
+    #[arg(long, requires = "slurm")]
+    partition: Option<String>,
+    /// Time limit per array task, in Slurm's format (e.g. 02:00:00).
+    #[arg(long = "slurm-time", value_name = "TIME", requires = "slurm")]
+    slurm_time: Option<String>,
+    /// CPUs per array task (each case runs on one thread; default 1).
+    #[arg(long, requires = "slurm")]
+    cpus_per_task: Option<u32>,
+    /// At most this many array tasks at once (sbatch --array=0-N%M).
+    #[arg(long, requires = "slurm")]
+    max_running: Option<usize>,
+    /// Further sbatch argument, passed as given (repeatable), e.g. --sbatch-arg=--account=abc.
+    #[arg(
+        long = "sbatch-arg",
+        value_name = "ARG",
+        allow_hyphen_values = true,
+        requires = "slurm"
+    )]
+    sbatch_arg: Vec<String>,
+    /// Shell line run by each task before its case (repeatable), e.g. --slurm-prologue 'module load gcc'.
+    #[arg(long = "slurm-prologue", value_name = "LINE", requires = "slurm")]
+    slurm_prologue: Vec<String>,
+}
+
+impl SlurmArgs {
+    fn options(&self) -> Result<capillary::cluster::SlurmOptions> {
+        if self.cpus_per_task == Some(0) {
+            return Err(invalid("--cpus-per-task 0: give at least 1"));
+        }
+        if self.max_running == Some(0) {
+            return Err(invalid("--max-running 0: give at least 1"));
+        }
+        Ok(capillary::cluster::SlurmOptions {
+            partition: self.partition.clone(),
+            time: self.slurm_time.clone(),
+            cpus_per_task: self.cpus_per_task.unwrap_or(1),
+            max_running: self.max_running,
+            extra: self.sbatch_arg.clone(),
+            prologue: self.slurm_prologue.clone(),
+            ..Default::default()
+        })
+    }
 }
 
 /// Invalid input found by the CLI itself (file, scene name, `--set`, `--jobs`): exit code 2.
@@ -442,7 +523,12 @@ fn cmd_run(a: RunArgs) -> Result<()> {
     Ok(())
 }
 
-fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) -> Result<()> {
+fn cmd_sweep(
+    sweep: Option<PathBuf>,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    slurm: &SlurmArgs,
+) -> Result<()> {
     let (sc, dir) = match &sweep {
         None => (SweepConfig::study()?, None),
         Some(p) => {
@@ -494,13 +580,51 @@ fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) 
         bar.inc(1);
     };
     let stop = stop_flag();
-    let results = capillary_cases::run::run_sweep_with_stop(
-        &cases,
-        &root,
-        jobs,
-        Some(Arc::clone(&stop)),
-        &on_case,
-    );
+    let results = if slurm.slurm {
+        let opts = slurm.options()?;
+        let reused: Vec<bool> = cases
+            .iter()
+            .map(|c| capillary::cluster::finished(c, &root))
+            .collect();
+        let failed = capillary::cluster::run_round(
+            &format!("capillary-{}", sc.name),
+            0,
+            &cases,
+            &root,
+            &root.join(".slurm"),
+            &opts,
+            &mut |id, n| err_line(&format!("submitted Slurm array {id} ({n} tasks)")),
+        )?;
+        cases
+            .iter()
+            .zip(reused)
+            .map(|(c, was)| {
+                let o = match failed.iter().find(|(n, _)| n == &c.name) {
+                    Some((_, e)) => CaseOutcome::Failed(capillary_cases::CasesError::RunsFailed {
+                        job: format!("sweep `{}`", sc.name),
+                        failed: vec![e.clone()],
+                    }),
+                    None => match capillary_cases::output::RunOutput::new(root.join(&c.name))
+                        .read_summary()
+                    {
+                        Ok(s) if was => CaseOutcome::Skipped(s),
+                        Ok(s) => CaseOutcome::Done(s),
+                        Err(e) => CaseOutcome::Failed(e),
+                    },
+                };
+                on_case(&c.name, &o);
+                (c.name.clone(), o)
+            })
+            .collect()
+    } else {
+        capillary_cases::run::run_sweep_with_stop(
+            &cases,
+            &root,
+            jobs,
+            Some(Arc::clone(&stop)),
+            &on_case,
+        )
+    };
     bar.finish_and_clear();
     capillary_cases::run::write_sweep_overview(&root, &results)?;
     out_line(&format!(
@@ -517,6 +641,155 @@ fn cmd_sweep(sweep: Option<PathBuf>, out: Option<PathBuf>, jobs: Option<usize>) 
     }
     if failed > 0 {
         bail!("{failed} sweep case(s) failed");
+    }
+    Ok(())
+}
+
+/// `capillary phase`: the swept-off phase diagram, on this machine or as Slurm job arrays.
+fn cmd_phase(
+    file: Option<PathBuf>,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    slurm: &SlurmArgs,
+) -> Result<()> {
+    use capillary_cases::phase::{PhaseConfig, run_phase};
+    let (pc, dir) = match &file {
+        None => (PhaseConfig::example()?, None),
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| invalid(format!("phase file {}: {e}", p.display())))?;
+            (
+                PhaseConfig::from_toml_str(&text, &p.display().to_string())?,
+                p.parent().map(Path::to_path_buf),
+            )
+        }
+    };
+    if jobs == Some(0) {
+        return Err(invalid("--jobs 0: give at least 1 run at a time"));
+    }
+    let opts = if slurm.slurm {
+        Some(slurm.options()?)
+    } else {
+        None
+    };
+    // every axis value, range and the criterion checked before anything is written
+    let plan = pc.prepare(dir.as_deref())?;
+    let root = out.unwrap_or_else(|| Path::new("out").join(&pc.name));
+    let jobs = jobs
+        .or(pc.parallel_runs)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    out_line(&format!(
+        "phase `{}`: {} rows of {} × a search on {} in [{}, {}] ({} rounds), {} seeds per point, {} under {}",
+        pc.name,
+        pc.rows.values.len(),
+        pc.rows.field,
+        pc.search.field,
+        pc.search.lo,
+        pc.search.hi,
+        pc.search.rounds,
+        pc.seeds,
+        if opts.is_some() {
+            "Slurm arrays".to_string()
+        } else {
+            format!("{jobs} at a time")
+        },
+        root.display()
+    ))?;
+    let t0 = std::time::Instant::now();
+    let stop = stop_flag();
+    let slurm_dir = root.join(".slurm");
+    let mut runner =
+        |round: usize,
+         cases: &[SceneConfig],
+         runs: &Path|
+         -> std::result::Result<Vec<(String, String)>, capillary_cases::CasesError> {
+            if let Some(o) = &opts {
+                capillary::cluster::run_round(
+                    &format!("capillary-{}-r{round}", pc.name),
+                    round,
+                    cases,
+                    runs,
+                    &slurm_dir,
+                    o,
+                    &mut |id, n| err_line(&format!("  submitted Slurm array {id} ({n} tasks)")),
+                )
+                .map_err(|e| capillary_cases::CasesError::Output {
+                    what: format!("the Slurm round {round}"),
+                    message: format!("{e:#}"),
+                })
+            } else {
+                let res = capillary_cases::run::run_sweep_with_stop(
+                    cases,
+                    runs,
+                    jobs,
+                    Some(Arc::clone(&stop)),
+                    &|_, _| {},
+                );
+                Ok(res
+                    .into_iter()
+                    .filter_map(|(n, o)| match o {
+                        CaseOutcome::Failed(e) => Some((n, e.to_string())),
+                        _ => None,
+                    })
+                    .collect())
+            }
+        };
+    let report = run_phase(&plan, &root, &mut runner, &mut |round, n| {
+        err_line(&format!("round {round}: {n} runs"));
+    });
+    if stop.load(Ordering::Relaxed) {
+        return Err(anyhow::Error::new(SweepInterrupted));
+    }
+    let report = report?;
+    for b in &report.boundary {
+        let f = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{x:.4e}"));
+        out_line(&format!(
+            "{} = {}: {:?}, boundary {} in [{}, {}]{}",
+            pc.rows.field,
+            b.row_value,
+            b.status,
+            f(b.estimate),
+            f(b.lower),
+            f(b.upper),
+            if b.censored { " (censored)" } else { "" }
+        ))?;
+    }
+    let cpu: f64 = report.runs.iter().map(|r| r.wall_seconds).sum();
+    out_line(&format!(
+        "{} runs in {} rounds, {:.1} s wall ({:.1} s summed over runs); phase.csv, boundary.csv, phase.json, \
+         phase.png in {}",
+        report.runs.len(),
+        report.rounds,
+        t0.elapsed().as_secs_f64(),
+        cpu,
+        root.display()
+    ))?;
+    Ok(())
+}
+
+/// `capillary task LIST INDEX --runs DIR`: one case of a Slurm array round (the sweep's runner on one case).
+fn cmd_task(list: &Path, index: usize, runs: &Path) -> Result<()> {
+    let path = capillary::cluster::task_case(list, index)?;
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let cfg = SceneConfig::from_toml_str(&text, &path.display().to_string())?;
+    cfg.validate()?;
+    let stop = stop_flag();
+    let res = capillary_cases::run::run_sweep_with_stop(
+        std::slice::from_ref(&cfg),
+        runs,
+        1,
+        Some(stop),
+        &|_, _| {},
+    );
+    for (name, o) in res {
+        match o {
+            CaseOutcome::Failed(e) => return Err(anyhow::Error::new(e).context(name)),
+            CaseOutcome::Skipped(_) => out_line(&format!("skipped {name} (finished earlier)"))?,
+            CaseOutcome::Done(s) | CaseOutcome::Recomputed(s, _) => {
+                out_line(&format!("done {name} ({:.1} s)", s.wall_seconds))?;
+            }
+        }
     }
     Ok(())
 }
@@ -660,7 +933,19 @@ fn main() {
     let command = cli.command.unwrap_or(Command::Run(RunArgs::default()));
     let r = match command {
         Command::Run(a) => cmd_run(a),
-        Command::Sweep { sweep, out, jobs } => cmd_sweep(sweep, out, jobs),
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            slurm,
+        } => cmd_sweep(sweep, out, jobs, &slurm),
+        Command::Phase {
+            phase,
+            out,
+            jobs,
+            slurm,
+        } => cmd_phase(phase, out, jobs, &slurm),
+        Command::Task { list, index, runs } => cmd_task(&list, index, &runs),
         Command::Plot { dir } => plot_dir(&dir),
         Command::Scenes => SCENES
             .iter()

@@ -118,6 +118,14 @@ pub enum CasesError {
         /// Simulated time t·u_max/H reached.
         t_star: f64,
     },
+    /// Runs of a multi-run job (a phase-diagram round) failed; the finished ones are kept, a rerun resumes.
+    #[error("{job}: {} run(s) failed (rerun to resume): {}", failed.len(), failed.join("; "))]
+    RunsFailed {
+        /// The job and round.
+        job: String,
+        /// `name: error` of each failed run.
+        failed: Vec<String>,
+    },
 }
 
 /// The typed error of one of the five physics crates (the `source` of [`CasesError::Physics`]).

@@ -57,6 +57,7 @@ pub mod coupling;
 pub mod error;
 pub mod observables;
 pub mod output;
+pub mod phase;
 pub mod provenance;
 pub mod resolved;
 pub mod run;

@@ -1202,3 +1202,242 @@ pub fn overview_png(
 
 #[cfg(test)]
 pub(crate) mod tests;
+
+// ---------------------------------------------------------------------------------------------------------------
+// phase diagram
+
+/// The swept-off phase diagram (`phase.png/.svg`, [`crate::phase`]): every evaluated point coloured by its
+/// detachment fraction (blue: attached in every run, red: swept off in every run) with `k/n` beside it, each row's
+/// boundary estimate (black diamond) with its uncertainty interval (bar), the estimates joined, and marked points
+/// (squares, filled red: reported swept off; hollow: reported attached). Row axis horizontal, search axis vertical
+/// (logarithmic when the search is).
+pub struct PhaseFigure<'a> {
+    /// The diagram's plan.
+    pub plan: &'a crate::phase::PhasePlan,
+    /// Its results.
+    pub report: &'a crate::phase::PhaseReport,
+}
+
+/// Blue-to-red colour of a detachment fraction in [0, 1].
+pub fn detachment_color(p: f64) -> RGBColor {
+    let p = p.clamp(0.0, 1.0);
+    let mix = |a: u8, b: u8| (f64::from(a) + p * (f64::from(b) - f64::from(a))).round() as u8;
+    RGBColor(mix(30, 215), mix(90, 40), mix(200, 40))
+}
+
+impl PhaseFigure<'_> {
+    fn row_x(&self, r: usize) -> f64 {
+        let vals = &self.plan.config.rows.values;
+        if vals
+            .iter()
+            .all(|v| v.as_float().is_some() || v.as_integer().is_some())
+        {
+            vals[r]
+                .as_float()
+                .or_else(|| vals[r].as_integer().map(|i| i as f64))
+                .unwrap_or(r as f64)
+        } else {
+            r as f64
+        }
+    }
+
+    fn y(&self, v: f64) -> f64 {
+        match self.plan.config.search.scale {
+            crate::phase::SearchScale::Log => v.log10(),
+            crate::phase::SearchScale::Linear => v,
+        }
+    }
+}
+
+impl Figure for PhaseFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1100, 760)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), CasesError> {
+        let c = &self.plan.config;
+        let foot = format!(
+            "swept off: N_L = 0 and centroid moved >= {} H by t·u_max/H = {}; {} seeds per point; bars: nearest \
+             points whose 95 % Wilson interval excludes 1/2",
+            c.criterion.min_displacement_over_h, c.criterion.by_t_star, c.seeds
+        );
+        let body = frame(root, &format!("Swept-off phase diagram: {}", c.name), &foot)?;
+        let (plot, side) = body.split_horizontally(820);
+        let n = c.rows.values.len();
+        let xs: Vec<f64> = (0..n).map(|r| self.row_x(r)).collect();
+        let (x0, x1) = padded(xs.iter().copied().chain(c.mark.iter().filter_map(|m| {
+            c.rows
+                .values
+                .iter()
+                .position(|v| v == &m.row)
+                .map(|r| self.row_x(r))
+        })))
+        .unwrap_or((-1.0, 1.0));
+        let (y0, y1) = padded([self.y(c.search.lo), self.y(c.search.hi)]).unwrap_or((0.0, 1.0));
+        let log = c.search.scale == crate::phase::SearchScale::Log;
+        let y_fmt = |y: &f64| {
+            if log {
+                short_sci(10f64.powf(*y))
+            } else {
+                short_sci(*y)
+            }
+        };
+        let numeric_rows = c
+            .rows
+            .values
+            .iter()
+            .all(|v| v.as_float().is_some() || v.as_integer().is_some());
+        let labels: Vec<String> = c.rows.values.iter().map(|v| v.to_string()).collect();
+        let x_fmt = |x: &f64| {
+            if numeric_rows {
+                short_sci(*x)
+            } else {
+                let k = x.round();
+                if (x - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < labels.len() {
+                    labels[k as usize].trim_matches('"').to_string()
+                } else {
+                    String::new()
+                }
+            }
+        };
+        let mut chart = ChartBuilder::on(&plot)
+            .margin(16)
+            .x_label_area_size(50)
+            .y_label_area_size(90)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc(c.rows.field.as_str())
+            .y_desc(format!(
+                "{}{}",
+                c.search.field,
+                if log { " (log scale)" } else { "" }
+            ))
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
+            .label_style((FAMILY, 14))
+            .axis_desc_style((FAMILY, 16))
+            .draw()
+            .map_err(draw_err)?;
+        for p in &self.report.points {
+            let at = (xs[p.row], self.y(p.value));
+            chart
+                .draw_series([Circle::new(at, 7, detachment_color(p.p()).filled())])
+                .map_err(draw_err)?;
+            let (px, py) = chart.backend_coord(&at);
+            root.draw(&Text::new(
+                format!("{}/{}", p.swept, p.runs),
+                (px + 10, py),
+                TextStyle::from((FAMILY, 11).into_font()).pos(Pos::new(HPos::Left, VPos::Center)),
+            ))
+            .map_err(draw_err)?;
+        }
+        let est: Vec<(f64, f64)> = self
+            .report
+            .boundary
+            .iter()
+            .filter_map(|b| b.estimate.map(|e| (xs[b.row], self.y(e))))
+            .collect();
+        chart
+            .draw_series([PathElement::new(est.clone(), BLACK.stroke_width(2))])
+            .map_err(draw_err)?;
+        for b in &self.report.boundary {
+            if let (Some(l), Some(u)) = (b.lower, b.upper) {
+                let x = xs[b.row];
+                let dx = 0.012 * (x1 - x0);
+                let style = if b.censored {
+                    RGBColor(120, 120, 120).stroke_width(2)
+                } else {
+                    BLACK.stroke_width(2)
+                };
+                chart
+                    .draw_series([
+                        PathElement::new(vec![(x, self.y(l)), (x, self.y(u))], style),
+                        PathElement::new(vec![(x - dx, self.y(l)), (x + dx, self.y(l))], style),
+                        PathElement::new(vec![(x - dx, self.y(u)), (x + dx, self.y(u))], style),
+                    ])
+                    .map_err(draw_err)?;
+            }
+        }
+        for &(x, y) in &est {
+            let (px, py) = chart.backend_coord(&(x, y));
+            diamond(root, (px, py), 7, BLACK)?;
+        }
+        for m in &c.mark {
+            let Some(r) = c.rows.values.iter().position(|v| v == &m.row) else {
+                continue;
+            };
+            let (x, y) = (xs[r], self.y(m.value));
+            let (px, py) = chart.backend_coord(&(x, y));
+            let sq = [(px - 8, py - 8), (px + 8, py + 8)];
+            let style = match m.outcome {
+                crate::phase::MarkOutcome::Detached => detachment_color(1.0).filled(),
+                crate::phase::MarkOutcome::Attached => BLACK.stroke_width(2),
+            };
+            plot.draw(&Rectangle::new(
+                [
+                    (
+                        sq[0].0 - plot.get_base_pixel().0,
+                        sq[0].1 - plot.get_base_pixel().1,
+                    ),
+                    (
+                        sq[1].0 - plot.get_base_pixel().0,
+                        sq[1].1 - plot.get_base_pixel().1,
+                    ),
+                ],
+                style,
+            ))
+            .map_err(draw_err)?;
+        }
+        let mut entries = vec![
+            (
+                Key::Diamond(detachment_color(0.0)),
+                "attached in every run".to_string(),
+            ),
+            (
+                Key::Diamond(detachment_color(0.5)),
+                "half the runs swept off".to_string(),
+            ),
+            (
+                Key::Diamond(detachment_color(1.0)),
+                "swept off in every run".to_string(),
+            ),
+            (
+                Key::Diamond(BLACK),
+                "boundary estimate (p = 1/2)".to_string(),
+            ),
+            (Key::LineW(BLACK, 2), "uncertainty interval".to_string()),
+            (
+                Key::LineW(RGBColor(120, 120, 120), 2),
+                "censored: stops at the search range".to_string(),
+            ),
+        ];
+        if !c.mark.is_empty() {
+            entries.push((
+                Key::Note,
+                "squares: marked points (filled: reported swept off, hollow: reported attached)"
+                    .to_string(),
+            ));
+        }
+        legend(&side, 30, &entries, 28)
+    }
+}
+
+/// Short scientific label (`1.6e-3`, `0.25`).
+fn short_sci(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let a = x.abs();
+    if (1e-2..1e4).contains(&a) {
+        let s = format!("{x:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        let s = format!("{x:.2e}");
+        match s.split_once('e') {
+            Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            None => s,
+        }
+    }
+}
