@@ -213,6 +213,10 @@ struct SlurmArgs {
     /// At most this many array tasks at once (sbatch --array=0-N%M).
     #[arg(long, requires = "slurm")]
     max_running: Option<usize>,
+    /// Most tasks per array: a larger round is submitted as several arrays (keep it below the cluster's
+    /// MaxArraySize; default 1000).
+    #[arg(long, requires = "slurm")]
+    array_limit: Option<usize>,
     /// Further sbatch argument, passed as given (repeatable), e.g. --sbatch-arg=--account=abc.
     #[arg(
         long = "sbatch-arg",
@@ -234,11 +238,15 @@ impl SlurmArgs {
         if self.max_running == Some(0) {
             return Err(invalid("--max-running 0: give at least 1"));
         }
+        if self.array_limit == Some(0) {
+            return Err(invalid("--array-limit 0: give at least 1"));
+        }
         Ok(capillary::cluster::SlurmOptions {
             partition: self.partition.clone(),
             time: self.slurm_time.clone(),
             cpus_per_task: self.cpus_per_task.unwrap_or(1),
             max_running: self.max_running,
+            array_limit: self.array_limit.unwrap_or(1000),
             extra: self.sbatch_arg.clone(),
             prologue: self.slurm_prologue.clone(),
             ..Default::default()

@@ -188,8 +188,9 @@ fn example_diagram_runs_resumes_and_gives_the_same_boundary_through_slurm() {
     }
     let slurm = tmp("slurm");
     let s = slurm.display().to_string();
+    // at most 7 tasks per array: the first round's 20 runs go as three arrays
     let out = ok(
-        &capillary(&["phase", "--slurm", "--out", &s]),
+        &capillary(&["phase", "--slurm", "--array-limit", "7", "--out", &s]),
         "capillary phase --slurm",
     );
     assert_eq!(
@@ -209,7 +210,20 @@ fn example_diagram_runs_resumes_and_gives_the_same_boundary_through_slurm() {
         "every run's outcome equal"
     );
     let round0 = slurm.join(".slurm/round-0");
-    assert!(round0.join("job_id").is_file() && round0.join("task-0.log").is_file());
+    let ids = std::fs::read_to_string(round0.join("job_id")).expect("job_id");
+    assert_eq!(
+        ids.lines().count(),
+        3,
+        "20 tasks in arrays of at most 7: {ids}"
+    );
+    let logs = std::fs::read_dir(&round0)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.file_name().to_string_lossy().starts_with("task-"))
+        })
+        .count();
+    assert_eq!(logs, 20, "one log per task");
 
     // a two-case sweep through one array equals the local sweep, case by case
     let sweep_file = tmp("sweep.toml");
