@@ -560,13 +560,19 @@ fn bond_rows(r: &Resolved, rows: &mut Vec<ParamRow>) {
         ),
         match a.ligand_placement {
             LigandPlacement::Spacing => row(
-                "ligand spacing (N_L,0 = 60 on the 2 μm base)",
+                "ligand spacing",
                 "s_L",
                 Some(a.phys_ligand_spacing),
                 "m",
                 Some(r.units.length_to_lattice(a.phys_ligand_spacing)),
                 None,
-                "study",
+                // the study's b/60 (N_L,0 = 60 on its 2 μm base), or a value of the configuration
+                if (a.phys_ligand_spacing / crate::config::STUDY_LIGAND_SPACING - 1.0).abs() < 1e-9
+                {
+                    "study (b/60: N_L,0 = 60 on the 2 μm base)"
+                } else {
+                    "config"
+                },
             ),
             LigandPlacement::PerElement => row(
                 "ligand density (fraction of elements)",

@@ -1320,6 +1320,65 @@ impl Figure for PhaseFigure<'_> {
             .axis_desc_style((FAMILY, 16))
             .draw()
             .map_err(draw_err)?;
+        // attached and swept-off regions: each row's boundary (its estimate, or the end of the search range for a
+        // row swept off or attached everywhere), joined row to row, the detached side shaded red, the other blue
+        let above = !self
+            .report
+            .boundary
+            .iter()
+            .any(|b| b.status == crate::phase::BoundaryStatus::DetachedBelow);
+        let (ylo, yhi) = (self.y(c.search.lo), self.y(c.search.hi));
+        let mut edge: Vec<(f64, f64)> = self
+            .report
+            .boundary
+            .iter()
+            .filter_map(|b| {
+                use crate::phase::BoundaryStatus as S;
+                let y = match (b.status, b.estimate) {
+                    (S::DetachedAbove | S::DetachedBelow, Some(e)) => self.y(e),
+                    (S::DetachedEverywhere, _) => {
+                        if above {
+                            ylo
+                        } else {
+                            yhi
+                        }
+                    }
+                    (S::AttachedEverywhere, _) if b.points >= 2 => {
+                        if above {
+                            yhi
+                        } else {
+                            ylo
+                        }
+                    }
+                    _ => return None,
+                };
+                Some((xs[b.row], y))
+            })
+            .collect();
+        edge.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if let (Some(first), Some(last)) = (edge.first().copied(), edge.last().copied()) {
+            let pad = if edge.len() == 1 {
+                0.02 * (x1 - x0)
+            } else {
+                0.0
+            };
+            let mut line = edge.clone();
+            line.insert(0, (first.0 - pad, first.1));
+            line.push((last.0 + pad, last.1));
+            let region = |to: f64| {
+                let mut poly = line.clone();
+                poly.push((last.0 + pad, to));
+                poly.push((first.0 - pad, to));
+                poly
+            };
+            let (det_to, att_to) = if above { (yhi, ylo) } else { (ylo, yhi) };
+            chart
+                .draw_series([
+                    Polygon::new(region(det_to), RGBColor(250, 215, 210).filled()),
+                    Polygon::new(region(att_to), RGBColor(212, 226, 248).filled()),
+                ])
+                .map_err(draw_err)?;
+        }
         for p in &self.report.points {
             let at = (xs[p.row], self.y(p.value));
             chart
@@ -1391,6 +1450,14 @@ impl Figure for PhaseFigure<'_> {
             .map_err(draw_err)?;
         }
         let mut entries = vec![
+            (
+                Key::LineW(RGBColor(250, 215, 210), 12),
+                "swept-off region".to_string(),
+            ),
+            (
+                Key::LineW(RGBColor(212, 226, 248), 12),
+                "attached region".to_string(),
+            ),
             (
                 Key::Diamond(detachment_color(0.0)),
                 "attached in every run".to_string(),

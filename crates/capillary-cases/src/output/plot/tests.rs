@@ -475,3 +475,66 @@ fn redraw_rewrites_the_figures_of_a_run_directory_from_its_files() {
     assert!(redraw(&dir.join("missing")).is_err());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The phase figure of a synthetic diagram (p = 1 above a known threshold per row): the swept-off colour fills the
+/// top of the plane and the attached colour its bottom, and the SVG names both axes' fields.
+#[test]
+fn phase_figure_shades_the_regions_on_either_side_of_the_boundary() {
+    use crate::phase::{PhaseConfig, PhaseReport, PointResult};
+    let plan = PhaseConfig::example().unwrap().prepare(None).unwrap();
+    let thresholds = [0.03, 0.07];
+    let mut done = std::collections::BTreeMap::new();
+    loop {
+        let pend = plan.pending(&done);
+        if pend.is_empty() {
+            break;
+        }
+        for (r, v) in pend {
+            let swept = if v >= thresholds[r] { 5 } else { 0 };
+            done.insert(
+                (r, v.to_bits()),
+                PointResult {
+                    row: r,
+                    value: v,
+                    swept,
+                    runs: 5,
+                },
+            );
+        }
+    }
+    let report = PhaseReport {
+        runs: Vec::new(),
+        points: done.values().cloned().collect(),
+        boundary: plan.boundaries(&done),
+        rounds: 5,
+    };
+    let fig = PhaseFigure {
+        plan: &plan,
+        report: &report,
+    };
+    let (w, _, px) = decode(&render_png(&fig).unwrap());
+    let red = count(&px, w, (400, 500), (105, 140), [250, 215, 210]);
+    let blue = count(&px, w, (400, 500), (600, 640), [212, 226, 248]);
+    assert!(
+        red > 1000,
+        "swept-off region at the top (fast flow): {red} px"
+    );
+    assert!(
+        blue > 2000,
+        "attached region at the bottom (slow flow): {blue} px"
+    );
+    assert_eq!(
+        count(&px, w, (400, 500), (105, 140), [212, 226, 248]),
+        0,
+        "no attached colour at the top"
+    );
+    let svg = render_svg(&fig).unwrap();
+    let text = xml_text(&svg).join(" ");
+    for label in [
+        "particle.aspect_ratio",
+        "channel.phys_u_max",
+        "boundary estimate",
+    ] {
+        assert!(text.contains(label), "`{label}` in the SVG text");
+    }
+}
