@@ -29,6 +29,7 @@
 //! | [`provenance`] | code version, git commit and configuration hash carried by every output |
 //! | [`scenes`] | registry of scenes with embedded default TOMLs |
 //! | [`sweep`] | sweep definitions (any field an axis) and the study's matrix |
+//! | [`phase`] | the swept-off phase diagram: bisection per row with seed repeats, Wilson intervals, boundary |
 //!
 //! ## Features
 //!

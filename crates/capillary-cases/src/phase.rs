@@ -196,6 +196,17 @@ fn label(v: &toml::Value) -> String {
     }
 }
 
+/// A row value as written in `phase.csv`, `boundary.csv` and messages: a string as is, a float in the shortest
+/// form that reads back to the same number (`0.25`, `3.3333333333e-8`), anything else as TOML.
+pub fn value_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        toml::Value::Float(x) if *x == 0.0 || (1e-3..1e4).contains(&x.abs()) => format!("{x}"),
+        toml::Value::Float(x) => format!("{x:e}"),
+        other => other.to_string(),
+    }
+}
+
 fn leaf(field: &str) -> &str {
     field.rsplit('.').next().unwrap_or(field)
 }
@@ -597,7 +608,7 @@ impl PhasePlan {
         (0..self.config.rows.values.len())
             .map(|r| {
                 let pts: Vec<&PointResult> = done.values().filter(|p| p.row == r).collect();
-                let row_value = self.config.rows.values[r].to_string();
+                let row_value = value_text(&self.config.rows.values[r]);
                 let mut row = BoundaryRow {
                     row: r,
                     row_value,
@@ -818,7 +829,7 @@ pub fn run_phase(
                 records.push(RunRecord {
                     run: name,
                     row: r,
-                    row_value: plan.config.rows.values[r].to_string(),
+                    row_value: value_text(&plan.config.rows.values[r]),
                     value: v,
                     seed,
                     swept_off: t_swept.is_some(),
@@ -917,7 +928,7 @@ pub fn write_phase_outputs(
         .map(|p| {
             let (lo, hi) = wilson_interval(p.swept, p.runs);
             serde_json::json!({
-                "row": p.row, "row_value": c.rows.values[p.row].to_string(), "value": p.value,
+                "row": p.row, "row_value": value_text(&c.rows.values[p.row]), "value": p.value,
                 "swept": p.swept, "runs": p.runs, "p": p.p(), "wilson_95": [lo, hi],
             })
         })
