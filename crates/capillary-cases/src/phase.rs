@@ -956,6 +956,36 @@ pub fn write_phase_outputs(
     Ok(())
 }
 
+/// Runs the search of `plan` on a synthetic outcome (`swept(row, value)` of `runs` runs per point) instead of
+/// simulations; returns the evaluated points and the number of rounds (tests of the search and the figure).
+#[cfg(test)]
+pub(crate) fn synthetic_search(
+    plan: &PhasePlan,
+    swept: &dyn Fn(usize, f64) -> usize,
+    runs: usize,
+) -> (BTreeMap<(usize, u64), PointResult>, usize) {
+    let mut done = BTreeMap::new();
+    let mut rounds = 0;
+    loop {
+        let pend = plan.pending(&done);
+        if pend.is_empty() {
+            break;
+        }
+        for (row, value) in pend {
+            let point = PointResult {
+                row,
+                value,
+                swept: swept(row, value),
+                runs,
+            };
+            done.insert((row, value.to_bits()), point);
+        }
+        rounds += 1;
+        assert!(rounds <= MAX_ROUNDS + 1, "the search ends");
+    }
+    (done, rounds)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1006,28 +1036,8 @@ rounds = {rounds}
     fn bisection_brackets_a_known_threshold_and_the_boundary_lies_in_its_interval() {
         for (scale, thresholds) in [("linear", [0.0314, 0.07]), ("log", [0.0314, 0.0021])] {
             let p = plan(scale, 6);
-            let mut done = BTreeMap::new();
-            let mut rounds = 0;
-            loop {
-                let pend = p.pending(&done);
-                if pend.is_empty() {
-                    break;
-                }
-                for (r, v) in pend {
-                    let swept = if v >= thresholds[r] { 5 } else { 0 };
-                    done.insert(
-                        (r, v.to_bits()),
-                        PointResult {
-                            row: r,
-                            value: v,
-                            swept,
-                            runs: 5,
-                        },
-                    );
-                }
-                rounds += 1;
-                assert!(rounds < 20, "the search ends");
-            }
+            let (done, rounds) =
+                synthetic_search(&p, &|r, v| if v >= thresholds[r] { 5 } else { 0 }, 5);
             assert_eq!(rounds, 7, "two ends then six rounds");
             for b in p.boundaries(&done) {
                 let th = thresholds[b.row];

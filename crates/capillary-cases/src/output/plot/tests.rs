@@ -480,28 +480,11 @@ fn redraw_rewrites_the_figures_of_a_run_directory_from_its_files() {
 /// top of the plane and the attached colour its bottom, and the SVG names both axes' fields.
 #[test]
 fn phase_figure_shades_the_regions_on_either_side_of_the_boundary() {
-    use crate::phase::{PhaseConfig, PhaseReport, PointResult};
+    use crate::phase::{PhaseConfig, PhaseReport};
     let plan = PhaseConfig::example().unwrap().prepare(None).unwrap();
     let thresholds = [0.03, 0.07];
-    let mut done = std::collections::BTreeMap::new();
-    loop {
-        let pend = plan.pending(&done);
-        if pend.is_empty() {
-            break;
-        }
-        for (r, v) in pend {
-            let swept = if v >= thresholds[r] { 5 } else { 0 };
-            done.insert(
-                (r, v.to_bits()),
-                PointResult {
-                    row: r,
-                    value: v,
-                    swept,
-                    runs: 5,
-                },
-            );
-        }
-    }
+    let (done, _) =
+        crate::phase::synthetic_search(&plan, &|r, v| if v >= thresholds[r] { 5 } else { 0 }, 5);
     let report = PhaseReport {
         runs: Vec::new(),
         points: done.values().cloned().collect(),
