@@ -1379,10 +1379,37 @@ impl Figure for PhaseFigure<'_> {
                 ])
                 .map_err(draw_err)?;
         }
+        // marked points first (squares), the computed points drawn over them
+        for m in &c.mark {
+            let Some(r) = c.rows.values.iter().position(|v| v == &m.row) else {
+                continue;
+            };
+            let (x, y) = (xs[r], self.y(m.value));
+            let (px, py) = chart.backend_coord(&(x, y));
+            let sq = [(px - 11, py - 11), (px + 11, py + 11)];
+            let style = match m.outcome {
+                crate::phase::MarkOutcome::Detached => detachment_color(1.0).filled(),
+                crate::phase::MarkOutcome::Attached => BLACK.stroke_width(2),
+            };
+            plot.draw(&Rectangle::new(
+                [
+                    (
+                        sq[0].0 - plot.get_base_pixel().0,
+                        sq[0].1 - plot.get_base_pixel().1,
+                    ),
+                    (
+                        sq[1].0 - plot.get_base_pixel().0,
+                        sq[1].1 - plot.get_base_pixel().1,
+                    ),
+                ],
+                style,
+            ))
+            .map_err(draw_err)?;
+        }
         for p in &self.report.points {
             let at = (xs[p.row], self.y(p.value));
             chart
-                .draw_series([Circle::new(at, 7, detachment_color(p.p()).filled())])
+                .draw_series([Circle::new(at, 6, detachment_color(p.p()).filled())])
                 .map_err(draw_err)?;
             let (px, py) = chart.backend_coord(&at);
             root.draw(&Text::new(
@@ -1422,32 +1449,6 @@ impl Figure for PhaseFigure<'_> {
         for &(x, y) in &est {
             let (px, py) = chart.backend_coord(&(x, y));
             diamond(root, (px, py), 7, BLACK)?;
-        }
-        for m in &c.mark {
-            let Some(r) = c.rows.values.iter().position(|v| v == &m.row) else {
-                continue;
-            };
-            let (x, y) = (xs[r], self.y(m.value));
-            let (px, py) = chart.backend_coord(&(x, y));
-            let sq = [(px - 8, py - 8), (px + 8, py + 8)];
-            let style = match m.outcome {
-                crate::phase::MarkOutcome::Detached => detachment_color(1.0).filled(),
-                crate::phase::MarkOutcome::Attached => BLACK.stroke_width(2),
-            };
-            plot.draw(&Rectangle::new(
-                [
-                    (
-                        sq[0].0 - plot.get_base_pixel().0,
-                        sq[0].1 - plot.get_base_pixel().1,
-                    ),
-                    (
-                        sq[1].0 - plot.get_base_pixel().0,
-                        sq[1].1 - plot.get_base_pixel().1,
-                    ),
-                ],
-                style,
-            ))
-            .map_err(draw_err)?;
         }
         let mut entries = vec![
             (
