@@ -241,6 +241,19 @@ impl SlurmArgs {
         if self.array_limit == Some(0) {
             return Err(invalid("--array-limit 0: give at least 1"));
         }
+        // refused before anything is written: Slurm's commands must be there
+        for tool in ["sbatch", "squeue"] {
+            let found = std::process::Command::new(tool)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success());
+            if !found {
+                return Err(invalid(format!(
+                    "--slurm: `{tool} --version` does not run here (install Slurm's client commands or put them \
+                     on PATH; docs/cluster.md)"
+                )));
+            }
+        }
         Ok(capillary::cluster::SlurmOptions {
             partition: self.partition.clone(),
             time: self.slurm_time.clone(),

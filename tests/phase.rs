@@ -262,6 +262,20 @@ fn example_diagram_runs_resumes_and_gives_the_same_boundary_through_slurm() {
 }
 
 #[test]
+fn slurm_without_its_commands_is_refused_before_anything_is_written() {
+    let out_dir = tmp("no-slurm");
+    let out = Command::new(env!("CARGO_BIN_EXE_capillary"))
+        .args(["phase", "--slurm", "--out", &out_dir.display().to_string()])
+        .env("PATH", "/nonexistent")
+        .output()
+        .expect("run the capillary binary");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "invalid input exits 2: {err}");
+    assert!(err.contains("sbatch"), "the error names sbatch: {err}");
+    assert!(!out_dir.exists(), "nothing written");
+}
+
+#[test]
 fn bad_phase_definitions_are_refused_before_anything_is_written() {
     let example = capillary_cases::phase::EXAMPLE_PHASE_TOML;
     for (edit, needle) in [
