@@ -338,7 +338,7 @@ impl PhaseConfig {
 
     /// Checks everything before any run starts: names, counts, the axes' fields and ranges (a config is built and
     /// validated at both ends of the search range for every row), and that the criterion can be evaluated for
-    /// the scene (a particle with bonds). `dir` resolves a relative base path.
+    /// the scene (a particle with bonds: rigid or soft; `[adhesion]` may be absent, its defaults apply). `dir` resolves a relative base path.
     ///
     /// # Errors
     /// [`CasesError::OutOfRange`] naming the field, its value and the accepted range; [`CasesError::Parse`] for an
@@ -440,6 +440,14 @@ impl PhaseConfig {
             }
         };
         let mut base: toml::Table = toml::from_str(&text).map_err(|e| parse_err(&origin, e))?;
+        // the criterion needs bonds: the base scene itself (before any override) must have a particle
+        if !base.contains_key("particle") {
+            return Err(CasesError::Inconsistent(format!(
+                "phase `{}`: the swept-off criterion needs a particle with bonds; the base scene `{}` has no \
+                 particle",
+                self.name, self.base
+            )));
+        }
         for (k, v) in &self.set {
             set_field(&mut base, k, v.clone())?;
         }
@@ -452,25 +460,18 @@ impl PhaseConfig {
             config: self.clone(),
             base,
         };
-        // the criterion needs bonds: the base scene (before the axes) must have a particle with [adhesion]
-        let missing = if !plan.base.contains_key("particle") {
-            Some("no particle")
-        } else if !plan.base.contains_key("adhesion") {
-            Some("no [adhesion]")
-        } else {
-            None
-        };
-        if let Some(m) = missing {
-            return Err(CasesError::Inconsistent(format!(
-                "phase `{}`: the swept-off criterion needs a particle with bonds ([particle] and [adhesion]); \
-                 the base scene `{}` has {m}",
-                self.name, self.base
-            )));
-        }
-        // every row at both ends: unknown fields, wrong types and out-of-range values refused here
+        // and a particle that carries bonds (rigid or soft; a `fixed` particle has none) in every run
         for r in 0..self.rows.values.len() {
             for v in [s.lo, s.hi] {
-                plan.case(r, v, self.first_seed)?;
+                let cfg = plan.case(r, v, self.first_seed)?;
+                if !cfg.has_bonds() {
+                    return Err(CasesError::Inconsistent(format!(
+                        "phase `{}`: the swept-off criterion needs a particle with bonds, but run {} has a `fixed` \
+                         particle (no bonds; use particle.mechanics = \"rigid\" or \"soft\")",
+                        self.name,
+                        plan.run_name(r, v, self.first_seed)
+                    )));
+                }
             }
         }
         Ok(plan)
@@ -1155,6 +1156,15 @@ rounds = {rounds}
             "particle.aspect_ratio",
         );
         check(&|c| c.base = "cell_alone".into(), "needs a particle");
+        check(
+            &|c| {
+                c.set.insert(
+                    "particle.mechanics".into(),
+                    toml::Value::String("fixed".into()),
+                );
+            },
+            "`fixed` particle",
+        );
         check(&|c| c.base = "no_such_scene".into(), "no_such_scene");
     }
 
