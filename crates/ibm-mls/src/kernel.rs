@@ -164,9 +164,23 @@ pub(crate) fn locate(index: usize, x: Pt2, shape: &GridShape) -> Result<(f64, f6
     Ok((px, py))
 }
 
+/// `i` wrapped into `[0, n)`. Stencil nodes are at most a few nodes outside, so one addition or subtraction
+/// usually does it; the integer division of `rem_euclid` (tens of cycles) is only the fallback.
 #[inline]
 fn wrap_index(i: i64, n: usize) -> usize {
-    i.rem_euclid(n as i64) as usize
+    let n = n as i64;
+    let w = if i < 0 {
+        i + n
+    } else if i >= n {
+        i - n
+    } else {
+        i
+    };
+    if (0..n).contains(&w) {
+        w as usize
+    } else {
+        i.rem_euclid(n) as usize
+    }
 }
 
 /// Moving-least-squares kernel with the linear basis p = (1, x, y) on the 3×3 block around the nearest node
@@ -267,7 +281,7 @@ impl<W: WeightFunction> Kernel for Mls<W> {
         let mut dwy = [0.0; 9];
         let mut p = [Vector3::zeros(); 9];
         let mut nodes = [0usize; 9];
-        let mut a = Matrix3::zeros();
+        let mut a_up = [[0.0f64; 3]; 3];
         // the three x-factors of the tensor-product weight, computed once (not once per row)
         let mut wxs = [0.0; 3];
         let mut dwxs = [0.0; 3];
@@ -282,8 +296,12 @@ impl<W: WeightFunction> Kernel for Mls<W> {
                 0.0
             };
         }
+        // the block's wrapped columns and row offsets, computed once (not once per node)
+        let cols: [usize; 3] = std::array::from_fn(|m| wrap_index(cx + m as i64 - 1, shape.nx));
+        let rows: [usize; 3] =
+            std::array::from_fn(|m| shape.index(0, wrap_index(cy + m as i64 - 1, shape.ny)));
         let mut k = 0;
-        for b in -1..=1 {
+        for (b, &row) in (-1..=1).zip(&rows) {
             let yj = cy + b;
             let dy = yj as f64 - py; // node minus point
             let ry = dy.abs() / rw;
@@ -294,18 +312,25 @@ impl<W: WeightFunction> Kernel for Mls<W> {
             } else {
                 0.0
             };
-            for (a_, (&wx, &dwx_)) in (-1..=1).zip(wxs.iter().zip(&dwxs)) {
+            for ((a_, &col), (&wx, &dwx_)) in (-1..=1).zip(&cols).zip(wxs.iter().zip(&dwxs)) {
                 let xi = cx + a_;
                 let dx = xi as f64 - px;
                 w[k] = wx * wy;
                 dwx[k] = dwx_ * wy;
                 dwy[k] = wx * dwy_;
                 p[k] = Vector3::new(1.0, dx, dy);
-                nodes[k] = shape.index(wrap_index(xi, shape.nx), wrap_index(yj, shape.ny));
-                a += p[k] * p[k].transpose() * w[k];
+                nodes[k] = row + col;
+                // A += p pᵀ W, entry by entry as (p_i p_j) W, the upper triangle only (A is symmetric)
+                let pk = [1.0, dx, dy];
+                for i in 0..3 {
+                    for j in i..3 {
+                        a_up[i][j] += (pk[i] * pk[j]) * w[k];
+                    }
+                }
                 k += 1;
             }
         }
+        let a = Matrix3::from_fn(|i, j| if i <= j { a_up[i][j] } else { a_up[j][i] });
         let ill = |condition: f64| IbmError::IllConditioned {
             index,
             x: x.x,
