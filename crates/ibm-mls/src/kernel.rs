@@ -544,6 +544,20 @@ impl Kernel for Peskin4 {
 mod tests {
     use super::*;
 
+    #[test]
+    fn wrap_index_is_the_euclidean_remainder_near_and_far_outside() {
+        // the fast path (one period out) and the fallback (several periods out) against rem_euclid itself
+        for n in [1usize, 2, 3, 5, 31] {
+            for i in -4 * n as i64 - 3..=4 * n as i64 + 3 {
+                assert_eq!(
+                    wrap_index(i, n),
+                    i.rem_euclid(n as i64) as usize,
+                    "wrap_index({i}, {n})"
+                );
+            }
+        }
+    }
+
     fn moments<D: Delta1d>(x: f64) -> (f64, f64, f64, f64) {
         let mut w = [(0usize, 0.0, 0.0); 4];
         let m = axis_weights::<D>(x, 100, true, &mut w);
