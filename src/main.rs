@@ -544,32 +544,54 @@ fn cmd_run(a: RunArgs) -> Result<()> {
     Ok(())
 }
 
+/// A sweep or phase definition: the embedded default without a file, else the file parsed by `parse`, with the
+/// file's folder (relative paths in it resolve there). Read errors name `what` and the path.
+fn definition<T>(
+    file: Option<&Path>,
+    what: &str,
+    default: impl FnOnce() -> std::result::Result<T, capillary_cases::CasesError>,
+    parse: impl FnOnce(&str, &str) -> std::result::Result<T, capillary_cases::CasesError>,
+) -> Result<(T, Option<PathBuf>)> {
+    let Some(p) = file else {
+        return Ok((default()?, None));
+    };
+    if p.is_dir() {
+        return Err(invalid(format!("{what} `{}` is a directory", p.display())));
+    }
+    let bytes = std::fs::read(p).map_err(|e| invalid(format!("{what} `{}`: {e}", p.display())))?;
+    let text = String::from_utf8(bytes)
+        .map_err(|e| invalid(format!("{what} `{}` is not UTF-8 text ({e})", p.display())))?;
+    Ok((
+        parse(&text, &p.display().to_string())?,
+        p.parent().map(Path::to_path_buf),
+    ))
+}
+
+/// Runs at once: `--jobs`, else the definition's own setting, else the number of cores.
+fn jobs_or_cores(jobs: Option<usize>, configured: Option<usize>) -> usize {
+    jobs.or(configured)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+}
+
 fn cmd_sweep(
     sweep: Option<PathBuf>,
     out: Option<PathBuf>,
     jobs: Option<usize>,
     slurm: &SlurmArgs,
 ) -> Result<()> {
-    let (sc, dir) = match &sweep {
-        None => (SweepConfig::study()?, None),
-        Some(p) => {
-            let (text, _) = scene_text(Some(&p.display().to_string()))
-                .map_err(|e| invalid(format!("sweep file: {e}")))?;
-            (
-                SweepConfig::from_toml_str(&text, &p.display().to_string())?,
-                p.parent().map(Path::to_path_buf),
-            )
-        }
-    };
+    let (sc, dir) = definition(
+        sweep.as_deref(),
+        "sweep file",
+        SweepConfig::study,
+        SweepConfig::from_toml_str,
+    )?;
     // expand and validate every case before running any
     let cases = sc.expand(dir.as_deref())?;
     let root = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
     if jobs == Some(0) {
         return Err(invalid("--jobs 0: give at least 1 case at a time"));
     }
-    let jobs = jobs
-        .or(sc.parallel_cases)
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = jobs_or_cores(jobs, sc.parallel_cases);
     out_line(&format!(
         "sweep `{}`: {} cases, {} at a time, under {}",
         sc.name,
@@ -674,17 +696,12 @@ fn cmd_phase(
     slurm: &SlurmArgs,
 ) -> Result<()> {
     use capillary_cases::phase::{PhaseConfig, run_phase};
-    let (pc, dir) = match &file {
-        None => (PhaseConfig::example()?, None),
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| invalid(format!("phase file {}: {e}", p.display())))?;
-            (
-                PhaseConfig::from_toml_str(&text, &p.display().to_string())?,
-                p.parent().map(Path::to_path_buf),
-            )
-        }
-    };
+    let (pc, dir) = definition(
+        file.as_deref(),
+        "phase file",
+        PhaseConfig::example,
+        PhaseConfig::from_toml_str,
+    )?;
     if jobs == Some(0) {
         return Err(invalid("--jobs 0: give at least 1 run at a time"));
     }
@@ -696,9 +713,7 @@ fn cmd_phase(
     // every axis value, range and the criterion checked before anything is written
     let plan = pc.prepare(dir.as_deref())?;
     let root = out.unwrap_or_else(|| Path::new("out").join(&pc.name));
-    let jobs = jobs
-        .or(pc.parallel_runs)
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = jobs_or_cores(jobs, pc.parallel_runs);
     out_line(&format!(
         "phase `{}`: {} rows of {} × a search on {} in [{}, {}] ({} rounds), {} seeds per point, {} under {}",
         pc.name,
