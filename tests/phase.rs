@@ -164,6 +164,17 @@ fn example_diagram_runs_resumes_and_gives_the_same_boundary_through_slurm() {
     let e0: f64 = bounds[0][est].parse().unwrap();
     let e1: f64 = bounds[1][est].parse().unwrap();
     assert!(e1 > e0, "h/b = 1 boundary {e1} above h/b = 0.5's {e0}");
+    // regression: the boundaries measured when the tool was built (docs/phase-diagram.md, "The example"), inside the
+    // final brackets then found; the runs are deterministic (fixed seeds, counter-based bond draws)
+    for (e, lo, hi, what) in [
+        (e0, 5.06e-2, 6.75e-2, "h/b = 0.5"),
+        (e1, 1.20e-1, 1.60e-1, "h/b = 1"),
+    ] {
+        assert!(
+            (lo..=hi).contains(&e),
+            "{what}: boundary u_max {e} m/s outside the measured bracket [{lo}, {hi}] (docs/phase-diagram.md)"
+        );
+    }
 
     // a rerun reuses every run (no summary rewritten) and reports the same boundary
     let before = mtimes(&local.join("runs"));

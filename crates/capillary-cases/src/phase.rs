@@ -993,15 +993,23 @@ mod tests {
 
     #[test]
     fn wilson_interval_matches_its_formula_at_known_points() {
-        // Wilson (1927); e.g. Brown, Cai & DasGupta (2001), Stat. Sci. 16: 0 of 5 gives [0, 0.4345]
+        // Wilson (1927) at z = 1.96. For k = 0 the upper end is z²/(n + z²) exactly: 3.8416/8.8416 = 0.4345 (n = 5),
+        // 3.8416/6.8416 = 0.5615 (n = 3); 5 of 10 gives [0.2366, 0.7634] (Brown, Cai & DasGupta 2001, Stat. Sci. 16).
+        let src = "Wilson 1927 / Brown, Cai & DasGupta 2001, tolerance 1e-4";
         let (l, u) = wilson_interval(0, 5);
-        assert!(l == 0.0 && (u - 0.434_5).abs() < 1e-4, "0/5: [{l}, {u}]");
+        assert!(
+            l == 0.0 && (u - 0.434_5).abs() < 1e-4,
+            "0/5: [{l}, {u}] against [0, 0.4345] ({src})"
+        );
         let (l, u) = wilson_interval(0, 3);
-        assert!((u - 0.561_5).abs() < 1e-4 && l == 0.0, "0/3: [{l}, {u}]");
+        assert!(
+            l == 0.0 && (u - 0.561_5).abs() < 1e-4,
+            "0/3: [{l}, {u}] against [0, 0.5615] ({src})"
+        );
         let (l, u) = wilson_interval(5, 10);
         assert!(
             (l - 0.236_6).abs() < 1e-4 && (u - 0.763_4).abs() < 1e-4,
-            "5/10: [{l}, {u}]"
+            "5/10: [{l}, {u}] against [0.2366, 0.7634] ({src})"
         );
     }
 
