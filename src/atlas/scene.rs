@@ -76,6 +76,7 @@ pub fn run(cfg: &SceneConfig) -> Result<(Record, SceneOutcome), AtlasError> {
         cfg,
         &BuildOptions {
             threads: Some(Threads::Serial),
+            team: None,
             prerelaxed_cell: None,
         },
     )?;

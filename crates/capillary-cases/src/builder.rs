@@ -104,6 +104,7 @@ pub struct ChannelBuilder {
     drive: ChannelDrive,
     outlet: Outlet,
     threads: Option<Threads>,
+    team: Option<std::sync::Arc<lbm_core::Team>>,
     kernel: KernelKind,
     ibm: IbmConfig,
     settings: CouplingSettings,
@@ -135,6 +136,7 @@ impl ChannelBuilder {
             drive: ChannelDrive::Inlet,
             outlet: Outlet::Pressure,
             threads: None,
+            team: None,
             kernel: KernelKind::default(),
             ibm: IbmConfig::default(),
             settings: CouplingSettings::new(nu),
@@ -186,6 +188,14 @@ impl ChannelBuilder {
     #[must_use]
     pub fn threads(mut self, t: Option<Threads>) -> Self {
         self.threads = t;
+        self
+    }
+
+    /// A team of threads for the coupled step ([`lbm_core::Team`]): the fluid's rows are split over its members
+    /// (bitwise the results of one thread). None (default): one thread, or the [`ChannelBuilder::threads`] choice.
+    #[must_use]
+    pub fn team(mut self, team: Option<std::sync::Arc<lbm_core::Team>>) -> Self {
+        self.team = team;
         self
     }
 
@@ -304,6 +314,7 @@ impl ChannelBuilder {
         if let Some(t) = self.threads {
             fluid.set_threads(t);
         }
+        fluid.set_team(self.team.clone());
         let u_max = self.u_max;
         if !periodic {
             fluid

@@ -78,6 +78,9 @@ pub struct RunOptions {
     pub resume: bool,
     /// Fluid kernel threads (None: the lbm-core default).
     pub threads: Option<Threads>,
+    /// Members of the team of threads that runs the scene's coupled step (`--team`; 1: one thread). Results do
+    /// not depend on it.
+    pub team: usize,
     /// Directory of cached pre-relaxed cell shapes (None: `<out_dir>/../.cache`).
     pub cache_dir: Option<PathBuf>,
     /// Stop after this many steps in this invocation (testing checkpoints; None: run to the end).
@@ -500,6 +503,18 @@ pub fn run_case(
 ) -> Result<Summary, CasesError> {
     let conv = cfg.validate()?;
     let table = ParameterTable::new(cfg, &conv)?;
+    // the team's threads start before anything is written: a refused size or a thread that cannot start
+    // leaves the directory as it was
+    let team = match opts.team {
+        0 | 1 => None,
+        n => Some(std::sync::Arc::new(lbm_core::Team::new(n).map_err(
+            |e| CasesError::OutOfRange {
+                field: "team".into(),
+                value: n.to_string(),
+                accepted: e,
+            },
+        )?)),
+    };
     events(RunEvent::Table(table.to_markdown()));
     #[cfg(not(feature = "plots"))]
     if cfg.output.png {
@@ -531,6 +546,7 @@ pub fn run_case(
         cfg,
         &BuildOptions {
             threads: opts.threads,
+            team,
             prerelaxed_cell: prerelaxed,
         },
     )?;
@@ -862,6 +878,7 @@ pub fn run_sweep_with_stop(
                 out_dir: dir,
                 resume: true,
                 threads: Some(Threads::Serial),
+                team: 1,
                 cache_dir: Some(root.join(".cache")),
                 max_steps: None,
                 profile: false,

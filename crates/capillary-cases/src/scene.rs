@@ -38,6 +38,8 @@ fn phys(stage: &'static str, e: impl Into<crate::error::PhysicsError>) -> CasesE
 pub struct BuildOptions {
     /// Thread choice of the fluid kernel.
     pub threads: Option<Threads>,
+    /// A team of threads for the coupled step (None: one thread; see [`crate::builder::ChannelBuilder::team`]).
+    pub team: Option<std::sync::Arc<lbm_core::Team>>,
     /// Pre-relaxed cell shape (bullet/parachute), vertex positions in lu relative to the centroid; the rest state
     /// stays the circular/biconcave one. Applied to every cell of the scene.
     pub prerelaxed_cell: Option<Vec<Pt2>>,
@@ -107,6 +109,7 @@ impl Scene {
         let mut b = ChannelBuilder::new(nx, ny, units.tau(), units.u_max())
             .collision(config.lattice.collision)
             .threads(opts.threads)
+            .team(opts.team.clone())
             .ibm(
                 config.ibm.kernel,
                 config.ibm.spreading,

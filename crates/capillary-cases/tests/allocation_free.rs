@@ -4,6 +4,9 @@
 //! particle (probe loads on a rigid body, the non-penetration constraint) and the periodic cell train (four
 //! cells, contact pairs, the periodic seam and the body-force drive).
 //!
+//! Each scene is run on one thread and on a team of two (`lbm_core::Team`: the fluid's rows and the stencil build
+//! split over two threads, whose jobs must not allocate either).
+//!
 //! One test in this binary: the allocator's counters are global, so nothing else may run beside it.
 
 use capillary_cases::scene::{BuildOptions, Scene};
@@ -21,26 +24,32 @@ fn a_thousand_coupled_steps_allocate_nothing() {
         "cell_over_adhering_particle",
         "periodic_cell_train",
     ] {
-        let cfg = scenes::find(name)
-            .expect("registered scene")
-            .config()
-            .expect("embedded config");
-        let mut s = Scene::build(&cfg, &BuildOptions::default()).expect("scene builds");
-        for _ in 0..200 {
-            s.step().expect("warm-up step");
+        for team in [1, 2] {
+            let cfg = scenes::find(name)
+                .expect("registered scene")
+                .config()
+                .expect("embedded config");
+            let opts = BuildOptions {
+                team: (team > 1).then(|| std::sync::Arc::new(lbm_core::Team::new(team).unwrap())),
+                ..BuildOptions::default()
+            };
+            let mut s = Scene::build(&cfg, &opts).expect("scene builds");
+            for _ in 0..200 {
+                s.step().expect("warm-up step");
+            }
+            let region = Region::new(GLOBAL);
+            for _ in 0..1000 {
+                s.step().expect("coupled step");
+            }
+            let c = region.change();
+            assert!(
+                c.allocations == 0 && c.reallocations == 0,
+                "{name} (team of {team}): 1000 coupled steps after the warm-up made {} allocations and {} \
+             reallocations ({} bytes): a stage allocates per step",
+                c.allocations,
+                c.reallocations,
+                c.bytes_allocated
+            );
         }
-        let region = Region::new(GLOBAL);
-        for _ in 0..1000 {
-            s.step().expect("coupled step");
-        }
-        let c = region.change();
-        assert!(
-            c.allocations == 0 && c.reallocations == 0,
-            "{name}: 1000 coupled steps after the warm-up made {} allocations and {} reallocations \
-             ({} bytes): a stage allocates per step",
-            c.allocations,
-            c.reallocations,
-            c.bytes_allocated
-        );
     }
 }

@@ -169,6 +169,7 @@ fn a_run_that_fails_says_when_and_which_body_and_leaves_its_time_series() {
         out_dir: dir.join("run"),
         resume: false,
         threads: None,
+        team: 1,
         cache_dir: None,
         max_steps: None,
         profile: false,

@@ -53,6 +53,7 @@ fn squeezed(
         out_dir: dir.clone(),
         resume: false,
         threads: None,
+        team: 1,
         cache_dir: None,
         max_steps: None,
         profile: false,

@@ -1,10 +1,12 @@
 //! [`Ibm`]: the support cache, interpolation, spreading, direct forcing and the body-level coupling pass.
 
 use crate::epsilon::EpsilonSolver;
+use crate::parallel::{MAX_PARTS, PartRunner, block};
 use crate::{
     GridForceMut, GridShape, GridView, IbmError, Kernel, LagrangianBody, MAX_SUPPORT,
     MarkerForcing, Pt2, Stencil, Vec2,
 };
+use std::sync::{Arc, Mutex};
 
 /// How marker forces are spread to the grid (docs/model.md §5.5; choice §10.4).
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -188,6 +190,7 @@ pub struct Ibm<K: Kernel> {
     u_m: Vec<Vec2>,
     entry: Vec<Vec2>,
     bodies: Vec<BodySlot>,
+    runner: Option<Arc<dyn PartRunner>>,
 }
 
 impl<K: Kernel> Ibm<K> {
@@ -215,7 +218,21 @@ impl<K: Kernel> Ibm<K> {
             u_m: Vec::new(),
             entry: Vec::new(),
             bodies: Vec::new(),
+            runner: None,
         })
+    }
+
+    /// Splits the per-marker stencil build of [`Ibm::couple`] and [`Ibm::rebuild`] over `runner`'s parts
+    /// (contiguous blocks of markers; None: one thread, the default). The stencils, and so every result, are
+    /// bitwise those of one thread (`tests/parallel_build.rs`). Pays off when the build is a large share of a
+    /// step and the runner's threads are already awake (a spinning team).
+    pub fn set_runner(&mut self, runner: Option<Arc<dyn PartRunner>>) {
+        self.runner = runner;
+    }
+
+    /// The runner of [`Ibm::set_runner`], if any.
+    pub fn runner(&self) -> Option<&Arc<dyn PartRunner>> {
+        self.runner.as_ref()
     }
 
     /// The kernel.
@@ -296,14 +313,13 @@ impl<K: Kernel> Ibm<K> {
         self.shape = None;
         self.stencils
             .resize(self.positions.len(), Stencil::default());
-        for (l, (x, s)) in self
-            .positions
-            .iter()
-            .zip(self.stencils.iter_mut())
-            .enumerate()
-        {
-            self.kernel.build(l, *x, &shape, s, None)?;
-        }
+        build_stencils(
+            &self.kernel,
+            self.runner.as_deref(),
+            &self.positions,
+            &mut self.stencils,
+            &shape,
+        )?;
         self.coeff.clear();
         self.coeff.extend_from_slice(&self.ds);
         if self.config.spreading == Spreading::Epsilon {
@@ -698,4 +714,64 @@ pub(crate) fn check_len(what: &'static str, got: usize, expected: usize) -> Resu
         });
     }
     Ok(())
+}
+
+/// Builds the stencil of every marker, in contiguous blocks over `runner`'s parts when there is one (each block on
+/// one part, each marker's arithmetic the same as on one thread). The error is that of the lowest-numbered
+/// failing marker, as on one thread.
+fn build_stencils<K: Kernel>(
+    kernel: &K,
+    runner: Option<&dyn PartRunner>,
+    positions: &[Pt2],
+    stencils: &mut [Stencil],
+    shape: &GridShape,
+) -> Result<(), IbmError> {
+    let n = positions.len();
+    let parts = runner.map_or(1, |r| r.parts().clamp(1, MAX_PARTS));
+    let serial = |l0: usize, xs: &[Pt2], ss: &mut [Stencil]| -> Result<(), IbmError> {
+        for (i, (x, s)) in xs.iter().zip(ss.iter_mut()).enumerate() {
+            kernel.build(l0 + i, *x, shape, s, None)?;
+        }
+        Ok(())
+    };
+    let Some(runner) = runner.filter(|_| parts > 1 && n >= 2 * parts) else {
+        return serial(0, positions, stencils);
+    };
+    type Block<'a> = Mutex<Option<(usize, &'a [Pt2], &'a mut [Stencil])>>;
+    let blocks: [Block<'_>; MAX_PARTS] = std::array::from_fn(|_| Mutex::new(None));
+    let errors: [Mutex<Option<IbmError>>; MAX_PARTS] = std::array::from_fn(|_| Mutex::new(None));
+    let mut rest = stencils;
+    for (p, b) in blocks.iter().take(parts).enumerate() {
+        let r = block(p, parts, n);
+        let (head, tail) = std::mem::take(&mut rest).split_at_mut(r.len());
+        rest = tail;
+        *lock(b) = Some((r.start, &positions[r], head));
+    }
+    runner.run(&|p| {
+        if let Some(b) = blocks.get(p)
+            && let Some((l0, xs, ss)) = lock(b).take()
+            && let Err(e) = serial(l0, xs, ss)
+        {
+            *lock(&errors[p]) = Some(e);
+        }
+    });
+    // a runner that skipped a part leaves its block here: built on this thread
+    for (p, b) in blocks.iter().take(parts).enumerate() {
+        if let Some((l0, xs, ss)) = lock(b).take()
+            && let Err(e) = serial(l0, xs, ss)
+        {
+            *lock(&errors[p]) = Some(e);
+        }
+    }
+    for e in errors.into_iter().take(parts) {
+        if let Some(e) = e.into_inner().unwrap_or_else(|e| e.into_inner()) {
+            return Err(e);
+        }
+    }
+    Ok(())
+}
+
+/// Locks a mutex of the block split (a poisoned one still holds valid data: each is taken once).
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
 }

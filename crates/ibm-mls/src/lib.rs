@@ -77,6 +77,7 @@ mod error;
 mod grid;
 mod ibm;
 mod kernel;
+mod parallel;
 mod probe;
 mod weight;
 
@@ -89,6 +90,7 @@ pub use error::IbmError;
 pub use grid::{CS2, GridForceMut, GridShape, GridView};
 pub use ibm::{DirectForcingScheme, ForcingReport, Ibm, IbmConfig, Spreading};
 pub use kernel::{Kernel, MAX_SUPPORT, Mls, Peskin4, Roma3, Stencil, StencilGradient};
+pub use parallel::{MAX_PARTS, PartRunner};
 pub use probe::{
     ElementLoad, FieldSample, LoadReport, Mat2, ProbeIntegration, ProbeParams, element_probe_load,
     probe_load_point, probe_loads_into, sample, sample_velocity,

@@ -71,6 +71,7 @@ mod lattice;
 mod parallel;
 mod simd;
 mod solver;
+pub mod team;
 pub mod units;
 
 pub use collision::{Bgk, Collision, Rates, Trt};
@@ -84,6 +85,7 @@ pub use solver::{
     DEFAULT_CHECK_INTERVAL, DEFAULT_DENSITY_LIMIT, DEFAULT_MACH_LIMIT, DEFAULT_PARALLEL_MIN_NODES,
     DEFAULT_PREFETCH_MIN_BYTES, Solver, SolverState,
 };
+pub use team::Team;
 
 /// 2D vector of f64 (nalgebra), used for velocities and forces.
 pub type Vec2 = nalgebra::Vector2<f64>;

@@ -7,8 +7,10 @@ use crate::field::X0;
 use crate::forcing::Forcing;
 use crate::kernel;
 use crate::simd::{Isa, Simd};
+use crate::team::{MAX_TEAM_SIZE, Team};
 use crate::{Lattice, LbmError, PdfField, Threads, Vec2};
 use nalgebra::Matrix2;
+use std::sync::Arc;
 
 /// Default limit of the density deviation |ρ/ρ₀ − 1| checked by [`Solver::check`] (ρ₀ = 1).
 ///
@@ -95,6 +97,7 @@ pub struct Solver<C: Collision, F: Forcing> {
     boundary_stability_check: bool,
     simd: Simd,
     isa: Isa,
+    team: Option<Arc<Team>>,
 }
 
 impl<C: Collision, F: Forcing> std::fmt::Debug for Solver<C, F> {
@@ -156,6 +159,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             boundary_stability_check: true,
             simd: Simd::Auto,
             isa: Isa::select(Simd::Auto),
+            team: None,
         };
         s.initialize_equilibrium(|_, _| (1.0, Vec2::zeros()))?;
         Ok(s)
@@ -215,6 +219,29 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     /// identical either way (a prefetch changes no value).
     pub fn set_prefetch_min_bytes(&mut self, bytes: usize) {
         self.prefetch_min_bytes = bytes;
+    }
+
+    /// Runs the cell loops (the collide–stream kernel, the moment pass, the force reset) on `team`, its rows
+    /// split into [`Team::size`] contiguous blocks, whatever the lattice size and the [`Threads`] choice;
+    /// `None` returns to [`Threads`]. Periodic exchange, boundaries and checks stay on the calling thread.
+    /// Every node's arithmetic is the same, so results are bitwise those of one thread
+    /// (`tests/team_parity.rs`). A team pays off on lattices too small for rayon's pool (below
+    /// [`DEFAULT_PARALLEL_MIN_NODES`]), where its members spin between loops instead of sleeping
+    /// (docs/performance.md of the workspace measures it on the study's scenes). The team may be shared with
+    /// the caller's own loops ([`Team::run`]).
+    pub fn with_team(mut self, team: Option<Arc<Team>>) -> Self {
+        self.team = team;
+        self
+    }
+
+    /// Change the choice of [`Solver::with_team`].
+    pub fn set_team(&mut self, team: Option<Arc<Team>>) {
+        self.team = team;
+    }
+
+    /// The team the cell loops run on, if any ([`Solver::with_team`]).
+    pub fn team(&self) -> Option<&Arc<Team>> {
+        self.team.as_ref()
     }
 
     /// The thread choice actually used for this lattice.
@@ -531,6 +558,7 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         let collision = self.collision;
         let isa = self.isa;
         let threads = self.effective_threads();
+        let team = active_team(self.team.as_deref(), ny);
         let [d0, d1, d2, d3, d4, d5, d6, d7, d8] = self.pdfs.arrays_mut();
         let force = &self.force;
         macro_rules! call {
@@ -551,59 +579,95 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
                 )
             };
         }
-        match threads {
-            Threads::Serial => {
-                let mut it0 = d0.chunks_mut(w).skip(o[0].0);
-                let mut it1 = d1.chunks_mut(w).skip(o[1].0);
-                let mut it2 = d2.chunks_mut(w).skip(o[2].0);
-                let mut it3 = d3.chunks_mut(w).skip(o[3].0);
-                let mut it4 = d4.chunks_mut(w).skip(o[4].0);
-                let mut it5 = d5.chunks_mut(w).skip(o[5].0);
-                let mut it6 = d6.chunks_mut(w).skip(o[6].0);
-                let mut it7 = d7.chunks_mut(w).skip(o[7].0);
-                let mut it8 = d8.chunks_mut(w).skip(o[8].0);
-                for fr in force.chunks(nx).take(ny) {
-                    let (
-                        Some(r0),
-                        Some(r1),
-                        Some(r2),
-                        Some(r3),
-                        Some(r4),
-                        Some(r5),
-                        Some(r6),
-                        Some(r7),
-                        Some(r8),
-                    ) = (
-                        it0.next(),
-                        it1.next(),
-                        it2.next(),
-                        it3.next(),
-                        it4.next(),
-                        it5.next(),
-                        it6.next(),
-                        it7.next(),
-                        it8.next(),
-                    )
-                    else {
-                        unreachable!("storage has ny + 2 rows")
-                    };
-                    call!(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr);
-                }
+        // the kernel rows of a block: array k's storage from the block's first row (shifted by o[k].0), and
+        // the block's force rows
+        let sweep = |a: &mut [&mut [f64]; Q], force_rows: &[Vec2]| {
+            let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = a;
+            let mut it0 = a0.chunks_mut(w);
+            let mut it1 = a1.chunks_mut(w);
+            let mut it2 = a2.chunks_mut(w);
+            let mut it3 = a3.chunks_mut(w);
+            let mut it4 = a4.chunks_mut(w);
+            let mut it5 = a5.chunks_mut(w);
+            let mut it6 = a6.chunks_mut(w);
+            let mut it7 = a7.chunks_mut(w);
+            let mut it8 = a8.chunks_mut(w);
+            for fr in force_rows.chunks(nx) {
+                let (
+                    Some(r0),
+                    Some(r1),
+                    Some(r2),
+                    Some(r3),
+                    Some(r4),
+                    Some(r5),
+                    Some(r6),
+                    Some(r7),
+                    Some(r8),
+                ) = (
+                    it0.next(),
+                    it1.next(),
+                    it2.next(),
+                    it3.next(),
+                    it4.next(),
+                    it5.next(),
+                    it6.next(),
+                    it7.next(),
+                    it8.next(),
+                )
+                else {
+                    unreachable!("storage has ny + 2 rows")
+                };
+                call!(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr);
             }
+        };
+        let mut from_first_row: [&mut [f64]; Q] = {
+            let mut k = 0;
+            [d0, d1, d2, d3, d4, d5, d6, d7, d8].map(|a| {
+                let start = o[k].0 * w;
+                k += 1;
+                a.split_at_mut(start).1
+            })
+        };
+        let force = &force[..nx * ny];
+        if let Some(team) = team {
+            let n = team.size();
+            let mut parts: [Option<KernelBlock<'_>>; MAX_TEAM_SIZE] = std::array::from_fn(|_| None);
+            let mut rest_force = force;
+            for (p, part) in parts.iter_mut().take(n).enumerate() {
+                let rows = block_rows(p, n, ny).len();
+                let arrays = from_first_row.each_mut().map(|a| {
+                    let (head, tail) = std::mem::take(a).split_at_mut(rows * w);
+                    *a = tail;
+                    head
+                });
+                let (fh, ft) = rest_force.split_at(rows * nx);
+                rest_force = ft;
+                *part = Some(KernelBlock { arrays, force: fh });
+            }
+            team.run_parts(&mut parts[..n], |_, block| {
+                if let Some(b) = block {
+                    sweep(&mut b.arrays, b.force);
+                }
+            });
+            return;
+        }
+        match threads {
+            Threads::Serial => sweep(&mut from_first_row, force),
             #[cfg(feature = "parallel")]
             Threads::Rayon => {
                 use rayon::prelude::*;
                 let min_rows = (16_384 / nx.max(1)).max(1);
+                let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = from_first_row;
                 (
-                    d0.par_chunks_mut(w).skip(o[0].0).take(ny),
-                    d1.par_chunks_mut(w).skip(o[1].0).take(ny),
-                    d2.par_chunks_mut(w).skip(o[2].0).take(ny),
-                    d3.par_chunks_mut(w).skip(o[3].0).take(ny),
-                    d4.par_chunks_mut(w).skip(o[4].0).take(ny),
-                    d5.par_chunks_mut(w).skip(o[5].0).take(ny),
-                    d6.par_chunks_mut(w).skip(o[6].0).take(ny),
-                    d7.par_chunks_mut(w).skip(o[7].0).take(ny),
-                    d8.par_chunks_mut(w).skip(o[8].0).take(ny),
+                    a0.par_chunks_mut(w).take(ny),
+                    a1.par_chunks_mut(w).take(ny),
+                    a2.par_chunks_mut(w).take(ny),
+                    a3.par_chunks_mut(w).take(ny),
+                    a4.par_chunks_mut(w).take(ny),
+                    a5.par_chunks_mut(w).take(ny),
+                    a6.par_chunks_mut(w).take(ny),
+                    a7.par_chunks_mut(w).take(ny),
+                    a8.par_chunks_mut(w).take(ny),
                     force.par_chunks(nx),
                 )
                     .into_par_iter()
@@ -651,6 +715,27 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             };
             kernel::moments_row_for::<F, SWAPPED>(isa, row_slices(j), fr, rr, ur);
         };
+        if let Some(team) = active_team(self.team.as_deref(), self.lattice.ny) {
+            let n = team.size();
+            let ny = self.lattice.ny;
+            let mut parts: [Option<MomentBlock<'_>>; MAX_TEAM_SIZE] = std::array::from_fn(|_| None);
+            let (mut rho, mut u) = (&mut self.rho[..], &mut self.u[..]);
+            for (p, part) in parts.iter_mut().take(n).enumerate() {
+                let rows = block_rows(p, n, ny);
+                let (rh, rt) = std::mem::take(&mut rho).split_at_mut(rows.len() * nx);
+                let (uh, ut) = std::mem::take(&mut u).split_at_mut(rows.len() * nx);
+                (rho, u) = (rt, ut);
+                *part = Some((rows.start, rh, uh));
+            }
+            team.run_parts(&mut parts[..n], |_, block| {
+                if let Some((j0, rb, ub)) = block {
+                    for (jj, (rr, ur)) in rb.chunks_mut(nx).zip(ub.chunks_mut(nx)).enumerate() {
+                        fill(*j0 + jj, rr, ur);
+                    }
+                }
+            });
+            return;
+        }
         match threads {
             Threads::Serial => {
                 for (j, (rr, ur)) in self
@@ -830,12 +915,34 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
             self.force.fill(fill);
             return;
         }
-        for ((f, u), r) in self.force.iter_mut().zip(self.u.iter_mut()).zip(&self.rho) {
-            if *f != fill {
-                *u += (fill - *f) * (F::VELOCITY_SHIFT / r);
-                *f = fill;
+        let shift = |force: &mut [Vec2], u: &mut [Vec2], rho: &[f64]| {
+            for ((f, u), r) in force.iter_mut().zip(u.iter_mut()).zip(rho) {
+                if *f != fill {
+                    *u += (fill - *f) * (F::VELOCITY_SHIFT / r);
+                    *f = fill;
+                }
             }
+        };
+        if let Some(team) = active_team(self.team.as_deref(), self.lattice.ny) {
+            let (n, ny, nx) = (team.size(), self.lattice.ny, self.lattice.nx);
+            let mut parts: [Option<ShiftBlock<'_>>; MAX_TEAM_SIZE] = std::array::from_fn(|_| None);
+            let (mut f, mut u, mut r) = (&mut self.force[..], &mut self.u[..], &self.rho[..]);
+            for (p, part) in parts.iter_mut().take(n).enumerate() {
+                let len = block_rows(p, n, ny).len() * nx;
+                let (fh, ft) = std::mem::take(&mut f).split_at_mut(len);
+                let (uh, ut) = std::mem::take(&mut u).split_at_mut(len);
+                let (rh, rt) = r.split_at(len);
+                (f, u, r) = (ft, ut, rt);
+                *part = Some((fh, uh, rh));
+            }
+            team.run_parts(&mut parts[..n], |_, block| {
+                if let Some((f, u, r)) = block {
+                    shift(f, u, r);
+                }
+            });
+            return;
         }
+        shift(&mut self.force, &mut self.u, &self.rho);
     }
     /// Disjoint borrows for one coupling pass: density and velocity to read, body force to write.
     pub fn coupling_fields(&mut self) -> (&[f64], &[Vec2], &mut [Vec2]) {
@@ -894,3 +1001,26 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         Ok(())
     }
 }
+
+/// The team to split the rows over: one of more than one member, on a lattice of at least as many rows.
+fn active_team(team: Option<&Team>, ny: usize) -> Option<&Team> {
+    team.filter(|t| t.size() > 1 && ny >= t.size())
+}
+
+/// Rows of block `p` of `n` contiguous blocks of `ny` rows (sizes differ by at most one).
+fn block_rows(p: usize, n: usize, ny: usize) -> std::ops::Range<usize> {
+    p * ny / n..(p + 1) * ny / n
+}
+
+/// One team member's share of the collide–stream sweep: array k's storage from the block's first row (shifted
+/// by the array's row offset) and the block's force rows.
+struct KernelBlock<'a> {
+    arrays: [&'a mut [f64]; Q],
+    force: &'a [Vec2],
+}
+
+/// One team member's share of the moment pass: its first row, ρ and u of its rows.
+type MomentBlock<'a> = (usize, &'a mut [f64], &'a mut [Vec2]);
+
+/// One team member's share of the force reset: force, u and ρ of its rows.
+type ShiftBlock<'a> = (&'a mut [Vec2], &'a mut [Vec2], &'a [f64]);

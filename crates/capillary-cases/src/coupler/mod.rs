@@ -47,10 +47,12 @@ use crate::coupling::fluid::Fluid;
 use crate::coupling::grid::grid_shape;
 use crate::coupling::kernel::SceneKernel;
 use crate::coupling::membrane::{MembraneCoupling, MembraneVelocity};
+use crate::coupling::team::TeamRunner;
 use crate::error::CasesError;
 use body::is_direct;
 use ibm_mls::{GridForceMut, GridView, Ibm, ProbeIntegration, ProbeParams, Pt2, Vec2};
 use rigid_body::RigidBody2;
+use std::sync::Arc;
 
 /// Names of the stages of [`Coupler::step`], in order.
 pub const STAGES: [&str; 7] = [
@@ -232,6 +234,10 @@ impl Coupler {
         // scratch sized once for every pair and the largest body, so no later step grows it
         let n = bodies.len();
         let largest = bodies.iter().map(|b| b.vertices().len()).max().unwrap_or(0);
+        let mut ibm = ibm;
+        if let (Some(ibm), Some(team)) = (&mut ibm, fluid.team()) {
+            ibm.set_runner(Some(Arc::new(TeamRunner(Arc::clone(team)))));
+        }
         Ok(Self {
             fluid,
             drive,
@@ -266,6 +272,20 @@ impl Coupler {
     pub fn fluid_mut(&mut self) -> &mut Fluid {
         self.fields_fresh = false;
         &mut self.fluid
+    }
+
+    /// Runs the coupled step's parallel loops on `team` (None: one thread): the fluid's rows
+    /// ([`lbm_core::Solver::with_team`]) and the immersed boundary's stencil build ([`ibm_mls::Ibm::set_runner`]).
+    /// Results are bitwise those of one thread.
+    pub fn set_team(&mut self, team: Option<Arc<lbm_core::Team>>) {
+        if let Some(ibm) = &mut self.ibm {
+            ibm.set_runner(
+                team.as_ref()
+                    .map(|t| Arc::new(TeamRunner(Arc::clone(t))) as Arc<dyn ibm_mls::PartRunner>),
+            );
+        }
+        self.fluid.set_team(team);
+        self.fields_fresh = false;
     }
 
     /// The bodies, in the order they were added.

@@ -97,6 +97,15 @@ impl Fluid {
     pub fn set_threads(&mut self, threads: Threads) {
         each!(self, s => s.set_threads(threads))
     }
+    /// Runs the fluid's cell loops on `team` (rows split over its members, bitwise the results of one thread;
+    /// [`lbm_core::Solver::with_team`]); None: back to the thread choice.
+    pub fn set_team(&mut self, team: Option<std::sync::Arc<lbm_core::Team>>) {
+        each!(self, s => s.set_team(team))
+    }
+    /// The team the fluid's cell loops run on, if any.
+    pub fn team(&self) -> Option<&std::sync::Arc<lbm_core::Team>> {
+        each!(self, s => s.team())
+    }
     /// Adds a boundary condition.
     ///
     /// # Errors

@@ -9,3 +9,4 @@ pub mod grid;
 pub mod kernel;
 pub mod membrane;
 pub mod rigid;
+pub mod team;
