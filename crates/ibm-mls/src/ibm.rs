@@ -1,12 +1,12 @@
 //! [`Ibm`]: the support cache, interpolation, spreading, direct forcing and the body-level coupling pass.
 
 use crate::epsilon::EpsilonSolver;
-use crate::parallel::{MAX_PARTS, PartRunner, block};
+use crate::parallel::{MAX_PARTS, PartRunner, active, block, run_blocks};
 use crate::{
     GridForceMut, GridShape, GridView, IbmError, Kernel, LagrangianBody, MAX_SUPPORT,
     MarkerForcing, Pt2, Stencil, Vec2,
 };
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// How marker forces are spread to the grid (docs/model.md §5.5; choice §10.4).
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -189,6 +189,7 @@ pub struct Ibm<K: Kernel> {
     rho_m: Vec<f64>,
     u_m: Vec<Vec2>,
     entry: Vec<Vec2>,
+    spread: Vec<Vec2>,
     bodies: Vec<BodySlot>,
     runner: Option<Arc<dyn PartRunner>>,
 }
@@ -217,6 +218,7 @@ impl<K: Kernel> Ibm<K> {
             rho_m: Vec::new(),
             u_m: Vec::new(),
             entry: Vec::new(),
+            spread: Vec::new(),
             bodies: Vec::new(),
             runner: None,
         })
@@ -581,14 +583,6 @@ impl<K: Kernel> Ibm<K> {
         Ok(())
     }
 
-    fn post_velocity(&self, l: usize, grid: &GridView<'_>, field: &[Vec2], inv_gamma: f64) -> Vec2 {
-        let s = &self.stencils[l];
-        let e = &self.entry[l * MAX_SUPPORT..l * MAX_SUPPORT + s.len()];
-        s.iter().zip(e).fold(Vec2::zeros(), |acc, ((k, p), f0)| {
-            acc + (grid.u[k] + (field[k] - f0) * (inv_gamma / grid.rho[k])) * p
-        })
-    }
-
     fn forcing_pass(
         &mut self,
         grid: &GridView<'_>,
@@ -607,33 +601,22 @@ impl<K: Kernel> Ibm<K> {
         }
         let gamma = self.config.scheme.gamma();
         let inv_gamma = 1.0 / gamma;
-        // Snapshot of the field at the supports, and ρ at the markers.
+        let runner = self.runner.as_deref();
+        // Snapshot of the field at the supports, and ρ at the markers (by blocks of markers on a runner).
         self.entry.resize(n * MAX_SUPPORT, Vec2::zeros());
         self.rho_m.resize(n, 0.0);
         self.u_m.resize(n, Vec2::zeros());
-        for (l, s) in self.stencils.iter().enumerate() {
-            let mut rho = 0.0;
-            for (j, (k, p)) in s.iter().enumerate() {
-                self.entry[l * MAX_SUPPORT + j] = force.force[k];
-                let r = grid.rho[k];
-                if !(r.is_finite() && r > 0.0) {
-                    return Err(IbmError::NonFinite {
-                        what: "grid density at a support node",
-                        index: l,
-                    });
-                }
-                rho += r * p;
-            }
-            if !(rho.is_finite() && rho > 0.0) {
-                return Err(IbmError::NonFinite {
-                    what: "interpolated density",
-                    index: l,
-                });
-            }
-            self.rho_m[l] = rho;
-        }
+        self.spread.resize(n, Vec2::zeros());
+        snapshot(
+            runner,
+            &self.stencils,
+            grid,
+            force.force,
+            &mut self.entry,
+            &mut self.rho_m,
+        )?;
         let mut report = ForcingReport::default();
-        // Force-prescribing markers first.
+        // Force-prescribing markers first: the values to spread, then one spreading pass.
         for l in 0..n {
             if self.velocity_marker[l] {
                 report.velocity_markers += 1;
@@ -647,19 +630,32 @@ impl<K: Kernel> Ibm<K> {
                     index: l,
                 });
             }
-            for (k, p) in self.stencils[l].iter() {
-                force.force[k] += cf * p;
-            }
+            self.spread[l] = cf;
+        }
+        if report.force_markers > 0 {
+            spread(
+                runner,
+                grid.shape,
+                &self.stencils,
+                &self.velocity_marker,
+                false,
+                &self.spread,
+                force.force,
+            );
         }
         if report.velocity_markers > 0 {
             for _ in 0..self.config.iterations {
                 // Jacobi sweep: all corrections from the same field, then spread.
-                for l in 0..n {
-                    if !self.velocity_marker[l] {
-                        continue;
-                    }
-                    self.u_m[l] = self.post_velocity(l, grid, force.force, inv_gamma);
-                }
+                post_velocities(
+                    runner,
+                    &self.stencils,
+                    &self.entry,
+                    grid,
+                    force.force,
+                    inv_gamma,
+                    Some(&self.velocity_marker),
+                    &mut self.u_m,
+                );
                 for l in 0..n {
                     if !self.velocity_marker[l] {
                         continue;
@@ -672,17 +668,32 @@ impl<K: Kernel> Ibm<K> {
                         });
                     }
                     self.force[l] += df;
-                    let cf = df * self.coeff[l];
-                    for (k, p) in self.stencils[l].iter() {
-                        force.force[k] += cf * p;
-                    }
+                    self.spread[l] = df * self.coeff[l];
                 }
+                spread(
+                    runner,
+                    grid.shape,
+                    &self.stencils,
+                    &self.velocity_marker,
+                    true,
+                    &self.spread,
+                    force.force,
+                );
             }
         }
         // Post-force velocities and slip.
+        post_velocities(
+            runner,
+            &self.stencils,
+            &self.entry,
+            grid,
+            force.force,
+            inv_gamma,
+            None,
+            &mut self.u_m,
+        );
         let (mut max_slip, mut sum2) = (0.0f64, 0.0);
         for l in 0..n {
-            self.u_m[l] = self.post_velocity(l, grid, force.force, inv_gamma);
             report.total_force_on_fluid += self.force[l] * self.coeff[l];
             if self.velocity_marker[l] {
                 let slip = (self.u_m[l] - self.desired[l]).norm();
@@ -698,6 +709,173 @@ impl<K: Kernel> Ibm<K> {
         };
         Ok(report)
     }
+}
+
+/// The post-force velocity at marker `l`: `Σ_k φ_k (u_k + (f_k − f⁰_k)/(γρ_k))`, with `f⁰` the force field at the
+/// supports before this pass (`entry`).
+fn post_velocity(
+    s: &Stencil,
+    entry: &[Vec2],
+    grid: &GridView<'_>,
+    field: &[Vec2],
+    inv_gamma: f64,
+) -> Vec2 {
+    s.iter()
+        .zip(entry)
+        .fold(Vec2::zeros(), |acc, ((k, p), f0)| {
+            acc + (grid.u[k] + (field[k] - f0) * (inv_gamma / grid.rho[k])) * p
+        })
+}
+
+/// Copies the force field at every marker's support into `entry` and interpolates ρ at the markers into `rho_m`;
+/// in blocks of markers over `runner` when there is one. Errors name the lowest-numbered bad marker.
+fn snapshot(
+    runner: Option<&dyn PartRunner>,
+    stencils: &[Stencil],
+    grid: &GridView<'_>,
+    field: &[Vec2],
+    entry: &mut [Vec2],
+    rho_m: &mut [f64],
+) -> Result<(), IbmError> {
+    let serial = |l0: usize, entry: &mut [Vec2], rho_m: &mut [f64]| -> Result<(), IbmError> {
+        for (i, (rm, e)) in rho_m
+            .iter_mut()
+            .zip(entry.chunks_mut(MAX_SUPPORT))
+            .enumerate()
+        {
+            let l = l0 + i;
+            let mut rho = 0.0;
+            for (j, (k, p)) in stencils[l].iter().enumerate() {
+                e[j] = field[k];
+                let r = grid.rho[k];
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(IbmError::NonFinite {
+                        what: "grid density at a support node",
+                        index: l,
+                    });
+                }
+                rho += r * p;
+            }
+            if !(rho.is_finite() && rho > 0.0) {
+                return Err(IbmError::NonFinite {
+                    what: "interpolated density",
+                    index: l,
+                });
+            }
+            *rm = rho;
+        }
+        Ok(())
+    };
+    let n = stencils.len();
+    let Some((runner, parts)) = active(runner, n) else {
+        return serial(0, entry, rho_m);
+    };
+    let mut blocks: [Option<SnapshotBlock<'_>>; MAX_PARTS] = std::array::from_fn(|_| None);
+    let (mut e_rest, mut r_rest) = (entry, rho_m);
+    for (p, b) in blocks.iter_mut().take(parts).enumerate() {
+        let r = block(p, parts, n);
+        let (eh, et) = std::mem::take(&mut e_rest).split_at_mut(r.len() * MAX_SUPPORT);
+        let (rh, rt) = std::mem::take(&mut r_rest).split_at_mut(r.len());
+        (e_rest, r_rest) = (et, rt);
+        *b = Some((r.start, eh, rh));
+    }
+    run_blocks(runner, blocks, &|(l0, e, r)| serial(l0, e, r))
+}
+
+/// The post-force velocity of every marker (of the markers with `mask[l]` when given) into `u_m`; in blocks of
+/// markers over `runner` when there is one.
+#[allow(clippy::too_many_arguments)]
+fn post_velocities(
+    runner: Option<&dyn PartRunner>,
+    stencils: &[Stencil],
+    entry: &[Vec2],
+    grid: &GridView<'_>,
+    field: &[Vec2],
+    inv_gamma: f64,
+    mask: Option<&[bool]>,
+    u_m: &mut [Vec2],
+) {
+    let serial = |l0: usize, u: &mut [Vec2]| -> Result<(), IbmError> {
+        for (i, o) in u.iter_mut().enumerate() {
+            let l = l0 + i;
+            if mask.is_some_and(|m| !m[l]) {
+                continue;
+            }
+            let s = &stencils[l];
+            let e = &entry[l * MAX_SUPPORT..l * MAX_SUPPORT + s.len()];
+            *o = post_velocity(s, e, grid, field, inv_gamma);
+        }
+        Ok(())
+    };
+    let n = stencils.len();
+    let result = match active(runner, n) {
+        None => serial(0, u_m),
+        Some((runner, parts)) => {
+            let mut blocks: [Option<(usize, &mut [Vec2])>; MAX_PARTS] =
+                std::array::from_fn(|_| None);
+            let mut rest = u_m;
+            for (p, b) in blocks.iter_mut().take(parts).enumerate() {
+                let r = block(p, parts, n);
+                let (h, t) = std::mem::take(&mut rest).split_at_mut(r.len());
+                rest = t;
+                *b = Some((r.start, h));
+            }
+            run_blocks(runner, blocks, &|(l0, u)| serial(l0, u))
+        }
+    };
+    debug_assert!(result.is_ok(), "the velocity interpolation has no error");
+}
+
+/// Adds `Σ_l φ_k(X_l) cf_l` to the force field for the markers with `mask[l] == velocity` (force-prescribing
+/// markers with `velocity = false`, velocity markers with `true`), marker by marker in index order at every
+/// node. On a runner the field is split into blocks of rows, one per part, and each part adds, in the same
+/// marker order, the contributions that fall in its rows: every node's sum is bitwise that of one thread.
+fn spread(
+    runner: Option<&dyn PartRunner>,
+    shape: GridShape,
+    stencils: &[Stencil],
+    mask: &[bool],
+    velocity: bool,
+    cf: &[Vec2],
+    field: &mut [Vec2],
+) {
+    let serial = |k0: usize, out: &mut [Vec2]| -> Result<(), IbmError> {
+        let whole = k0 == 0 && out.len() == shape.nx * shape.ny;
+        for (l, s) in stencils.iter().enumerate() {
+            if mask[l] != velocity {
+                continue;
+            }
+            let c = cf[l];
+            if whole {
+                for (k, p) in s.iter() {
+                    out[k] += c * p;
+                }
+            } else {
+                for (k, p) in s.iter() {
+                    if let Some(o) = k.checked_sub(k0).and_then(|i| out.get_mut(i)) {
+                        *o += c * p;
+                    }
+                }
+            }
+        }
+        Ok(())
+    };
+    let result = match active(runner, shape.ny) {
+        None => serial(0, field),
+        Some((runner, parts)) => {
+            let mut blocks: [Option<(usize, &mut [Vec2])>; MAX_PARTS] =
+                std::array::from_fn(|_| None);
+            let mut rest = field;
+            for (p, b) in blocks.iter_mut().take(parts).enumerate() {
+                let rows = block(p, parts, shape.ny);
+                let (h, t) = std::mem::take(&mut rest).split_at_mut(rows.len() * shape.nx);
+                rest = t;
+                *b = Some((rows.start * shape.nx, h));
+            }
+            run_blocks(runner, blocks, &|(k0, out)| serial(k0, out))
+        }
+    };
+    debug_assert!(result.is_ok(), "spreading has no error");
 }
 
 fn shape_ok(shape: &GridShape, width: usize, name: &'static str) -> Result<(), IbmError> {
@@ -727,51 +905,28 @@ fn build_stencils<K: Kernel>(
     shape: &GridShape,
 ) -> Result<(), IbmError> {
     let n = positions.len();
-    let parts = runner.map_or(1, |r| r.parts().clamp(1, MAX_PARTS));
     let serial = |l0: usize, xs: &[Pt2], ss: &mut [Stencil]| -> Result<(), IbmError> {
         for (i, (x, s)) in xs.iter().zip(ss.iter_mut()).enumerate() {
             kernel.build(l0 + i, *x, shape, s, None)?;
         }
         Ok(())
     };
-    let Some(runner) = runner.filter(|_| parts > 1 && n >= 2 * parts) else {
+    let Some((runner, parts)) = active(runner, n) else {
         return serial(0, positions, stencils);
     };
-    type Block<'a> = Mutex<Option<(usize, &'a [Pt2], &'a mut [Stencil])>>;
-    let blocks: [Block<'_>; MAX_PARTS] = std::array::from_fn(|_| Mutex::new(None));
-    let errors: [Mutex<Option<IbmError>>; MAX_PARTS] = std::array::from_fn(|_| Mutex::new(None));
+    let mut blocks: [Option<BuildBlock<'_>>; MAX_PARTS] = std::array::from_fn(|_| None);
     let mut rest = stencils;
-    for (p, b) in blocks.iter().take(parts).enumerate() {
+    for (p, b) in blocks.iter_mut().take(parts).enumerate() {
         let r = block(p, parts, n);
         let (head, tail) = std::mem::take(&mut rest).split_at_mut(r.len());
         rest = tail;
-        *lock(b) = Some((r.start, &positions[r], head));
+        *b = Some((r.start, &positions[r], head));
     }
-    runner.run(&|p| {
-        if let Some(b) = blocks.get(p)
-            && let Some((l0, xs, ss)) = lock(b).take()
-            && let Err(e) = serial(l0, xs, ss)
-        {
-            *lock(&errors[p]) = Some(e);
-        }
-    });
-    // a runner that skipped a part leaves its block here: built on this thread
-    for (p, b) in blocks.iter().take(parts).enumerate() {
-        if let Some((l0, xs, ss)) = lock(b).take()
-            && let Err(e) = serial(l0, xs, ss)
-        {
-            *lock(&errors[p]) = Some(e);
-        }
-    }
-    for e in errors.into_iter().take(parts) {
-        if let Some(e) = e.into_inner().unwrap_or_else(|e| e.into_inner()) {
-            return Err(e);
-        }
-    }
-    Ok(())
+    run_blocks(runner, blocks, &|(l0, xs, ss)| serial(l0, xs, ss))
 }
 
-/// Locks a mutex of the block split (a poisoned one still holds valid data: each is taken once).
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
+/// A block of the density snapshot: its first marker, the markers' support entries and ρ.
+type SnapshotBlock<'a> = (usize, &'a mut [Vec2], &'a mut [f64]);
+
+/// A block of the stencil build: its first marker, the markers' positions and stencils.
+type BuildBlock<'a> = (usize, &'a [Pt2], &'a mut [Stencil]);

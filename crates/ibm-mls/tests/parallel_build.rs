@@ -1,7 +1,13 @@
-//! The stencil build split over a [`PartRunner`] gives bitwise the stencils of one thread, reports the error of
-//! the same (lowest-numbered) marker, and still builds every block when a runner skips parts.
+//! The immersed boundary's loops split over a [`PartRunner`] give bitwise the results of one thread: the stencil
+//! build (by blocks of markers; the error of the same, lowest-numbered marker; every block built when a runner
+//! skips parts) and the whole coupling pass (the force field spread by blocks of rows, the density snapshot and
+//! the post-force velocities by blocks of markers), with force-prescribing and velocity-prescribing bodies and
+//! two direct-forcing iterations.
 
-use ibm_mls::{GridShape, Ibm, IbmConfig, IbmError, MlsCubic, PartRunner, Pt2, Stencil};
+use ibm_mls::{
+    GridForceMut, GridShape, GridView, Ibm, IbmConfig, IbmError, LagrangianBody, MarkerSet,
+    MlsCubic, PartRunner, Pt2, Stencil, Vec2, circle_vertices,
+};
 use std::sync::Arc;
 
 /// Runs every part on its own scoped thread (a test runner; a real one keeps its threads).
@@ -96,4 +102,75 @@ fn split_builds_report_the_first_failing_marker() {
         let split = err(Some(Arc::new(Scoped(parts)))).to_string();
         assert_eq!(split, one, "{parts} parts report another error");
     }
+}
+
+#[test]
+fn split_coupling_passes_equal_one_thread_bitwise() {
+    let rho: Vec<f64> = (0..SHAPE.len())
+        .map(|k| 1.0 + 0.01 * ((k % 11) as f64 / 11.0))
+        .collect();
+    let u: Vec<Vec2> = (0..SHAPE.len())
+        .map(|k| Vec2::new(0.04 + 0.002 * ((k % 5) as f64), 0.001 * ((k % 3) as f64)))
+        .collect();
+    let grid = GridView {
+        shape: SHAPE,
+        rho: &rho,
+        u: &u,
+    };
+    let run = |runner: Option<Arc<dyn PartRunner>>| {
+        let mut membrane =
+            MarkerSet::fixed_from_chain(&circle_vertices(Pt2::new(11.2, 12.4), 5.0, 30, 0.0))
+                .unwrap();
+        membrane.prescribes_velocity = false;
+        membrane.prescribed = (0..30)
+            .map(|l| Vec2::new((l as f64).cos(), (l as f64 * 0.3).sin()) * 1e-3)
+            .collect();
+        let mut rigid =
+            MarkerSet::fixed_from_chain(&circle_vertices(Pt2::new(28.7, 11.1), 6.0, 28, 0.2))
+                .unwrap();
+        rigid.prescribed = vec![Vec2::new(0.01, -0.005); 28];
+        let mut ibm = Ibm::new(
+            MlsCubic::default(),
+            IbmConfig {
+                iterations: 2,
+                ..IbmConfig::default()
+            },
+        )
+        .unwrap();
+        ibm.set_runner(runner);
+        let mut force = vec![Vec2::new(1e-4, 0.0); SHAPE.len()];
+        let report = ibm
+            .couple(
+                &mut [&mut membrane as &mut dyn LagrangianBody, &mut rigid],
+                &grid,
+                &mut GridForceMut {
+                    shape: SHAPE,
+                    force: &mut force,
+                },
+            )
+            .unwrap();
+        let bits = |v: &[Vec2]| {
+            v.iter()
+                .map(|x| (x.x.to_bits(), x.y.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        (
+            bits(&force),
+            bits(&membrane.velocities),
+            bits(&rigid.velocities),
+            bits(&rigid.reactions),
+            report.max_slip.to_bits(),
+        )
+    };
+    let one = run(None);
+    for parts in [2, 3, 7] {
+        assert!(
+            run(Some(Arc::new(Scoped(parts)))) == one,
+            "coupling pass on {parts} parts differs from one thread's"
+        );
+    }
+    assert!(
+        run(Some(Arc::new(FirstOnly(3)))) == one,
+        "a runner that skips parts"
+    );
 }

@@ -15,7 +15,8 @@
 //!   convective outflow ([`boundary::ConvectiveOutflow`]), and periodic axes; attached boundaries
 //!   can be changed during a run ([`Solver::boundary_mut`]: ramped inflow, new outlet density).
 //! * **Kernel**: fused collide–stream, in-place AA pattern, structure of arrays, vectorised along
-//!   rows and parallel over rows with rayon ([`Threads`]); 144 B of memory traffic per node update,
+//!   rows and parallel over rows with rayon ([`Threads`]) or, on lattices too small for rayon's pool,
+//!   on a [`Team`] of threads that spin between jobs ([`Solver::with_team`]); 144 B of memory traffic per node update,
 //!   no allocation per step; serial and parallel runs are bitwise identical. On Linux the
 //!   population storage asks for transparent huge pages, and large lattices are streamed with
 //!   software prefetches ([`Solver::set_prefetch_min_bytes`]); both change no value. The cell

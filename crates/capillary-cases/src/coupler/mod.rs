@@ -276,7 +276,7 @@ impl Coupler {
 
     /// Runs the coupled step's parallel loops on `team` (None: one thread): the fluid's rows
     /// ([`lbm_core::Solver::with_team`]) and the immersed boundary's stencil build ([`ibm_mls::Ibm::set_runner`]).
-    /// Results are bitwise those of one thread.
+    /// Results are bitwise those of one thread, also when the team changes between steps (the fields stay fresh).
     pub fn set_team(&mut self, team: Option<Arc<lbm_core::Team>>) {
         if let Some(ibm) = &mut self.ibm {
             ibm.set_runner(
@@ -285,7 +285,6 @@ impl Coupler {
             );
         }
         self.fluid.set_team(team);
-        self.fields_fresh = false;
     }
 
     /// The bodies, in the order they were added.
