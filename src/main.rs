@@ -450,8 +450,9 @@ struct RunArgs {
     /// Fluid kernel threads.
     #[arg(long, value_enum)]
     threads: Option<ThreadsArg>,
-    /// Threads of the one scene's coupled step (1–16): the fluid's rows split over a team of threads that
-    /// spin between the step's loops (results do not depend on it; docs/performance.md measures it).
+    /// Threads of the one scene's coupled step (1–16): the fluid's rows and the immersed boundary's coupling
+    /// pass split over a team of threads that spin between the step's loops (results do not depend on it;
+    /// docs/performance.md measures it).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=16))]
     team: u16,
     #[arg(long, value_name = "NAME", long_help = capillary::atlas::presets::PRESETS_HELP)]

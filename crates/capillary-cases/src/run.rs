@@ -78,8 +78,9 @@ pub struct RunOptions {
     pub resume: bool,
     /// Fluid kernel threads (None: the lbm-core default).
     pub threads: Option<Threads>,
-    /// Members of the team of threads that runs the scene's coupled step (`--team`; 1: one thread). Results do
-    /// not depend on it.
+    /// Members of the team of threads that runs the scene's coupled step (`--team`; 0 or 1: one thread; at most
+    /// [`lbm_core::team::MAX_TEAM_SIZE`], a larger value is refused as `CasesError::OutOfRange` naming `team`
+    /// before anything is written). Results do not depend on it.
     pub team: usize,
     /// Directory of cached pre-relaxed cell shapes (None: `<out_dir>/../.cache`).
     pub cache_dir: Option<PathBuf>,

@@ -70,3 +70,28 @@ fn scenes_on_a_team_equal_one_thread_bitwise() {
         }
     }
 }
+
+#[test]
+fn a_team_larger_than_the_limit_is_refused_before_anything_is_written() {
+    use capillary_cases::CasesError;
+    use capillary_cases::run::{RunOptions, run_case};
+    let cfg = scenes::find("cell_over_soft_particle")
+        .expect("registered scene")
+        .config()
+        .expect("embedded config");
+    let dir = std::env::temp_dir().join(format!("capillary-team-refused-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let opts = RunOptions {
+        out_dir: dir.clone(),
+        team: lbm_core::team::MAX_TEAM_SIZE + 1,
+        ..RunOptions::default()
+    };
+    match run_case(&cfg, &opts, &mut |_| {}) {
+        Err(CasesError::OutOfRange { field, value, .. }) => {
+            assert_eq!(field, "team");
+            assert_eq!(value, (lbm_core::team::MAX_TEAM_SIZE + 1).to_string());
+        }
+        other => panic!("expected OutOfRange for `team`, got {other:?}"),
+    }
+    assert!(!dir.exists(), "a refused team size wrote {}", dir.display());
+}

@@ -275,7 +275,8 @@ impl Coupler {
     }
 
     /// Runs the coupled step's parallel loops on `team` (None: one thread): the fluid's rows
-    /// ([`lbm_core::Solver::with_team`]) and the immersed boundary's stencil build ([`ibm_mls::Ibm::set_runner`]).
+    /// ([`lbm_core::Solver::with_team`]) and the immersed boundary's coupling pass — stencil build, density
+    /// snapshot, post-force velocities by markers, spreading by rows ([`ibm_mls::Ibm::set_runner`]).
     /// Results are bitwise those of one thread, also when the team changes between steps (the fields stay fresh).
     pub fn set_team(&mut self, team: Option<Arc<lbm_core::Team>>) {
         if let Some(ibm) = &mut self.ibm {
