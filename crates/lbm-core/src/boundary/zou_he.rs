@@ -41,8 +41,9 @@ use super::{Boundary, BoundaryKind, Edge, EdgeSpan, check_profile_len};
 /// TRT (Λ = 3/16, odd rate ω⁻ far from 2) the same channels run at τ = 0.505–0.52. 0.565 is the
 /// smallest τ measured stable; the refusal bound is that value.
 pub const BGK_ZOU_HE_TAU_MIN: f64 = 0.565;
+use super::span_in_rows;
 use crate::d2q9::{C, OPPOSITE, Q, W};
-use crate::{Lattice, LbmError, PdfField, Vec2};
+use crate::{Lattice, LbmError, PdfField, PdfRows, Populations, Vec2};
 
 fn dir(e: [i32; 2]) -> usize {
     C.iter().position(|c| *c == e).expect("a D2Q9 velocity")
@@ -81,8 +82,78 @@ impl Frame {
         }
     }
 
+    /// The terms of S in the order [`Frame::apply`] adds them: each known population (e·n ≤ 0) with its factor
+    /// (1 tangential, 2 outgoing), by increasing index.
+    fn sum_terms(&self) -> [(usize, f64); 6] {
+        let mut terms = [(0, 0.0); 6];
+        let mut m = 0;
+        for (q, c) in C.iter().enumerate() {
+            let en = c[0] * self.n[0] + c[1] * self.n[1];
+            if en <= 0 {
+                terms[m] = (q, if en == 0 { 1.0 } else { 2.0 });
+                m += 1;
+            }
+        }
+        terms
+    }
+
+    /// [`Frame::apply`] with an imposed velocity `u` at a run of consecutive nodes of one row, from the runs `f`
+    /// (indexed by population) of their post-streaming populations and their forces: the same operations in the
+    /// same order node by node (so bitwise the same values), in a loop over the nodes that vectorises.
+    fn apply_run(&self, f: [&mut [f64]; Q], force: &[Vec2], u: Vec2) {
+        let len = force.len();
+        let mut runs = f.map(Some);
+        let unknown = [self.q_n, self.q_nt, self.q_nmt];
+        let [w_n, w_nt, w_nmt] = unknown.map(|q| {
+            let run = runs[q].take().unwrap_or_default();
+            &mut run[..len]
+        });
+        // the six known populations (e·n ≤ 0), read-only
+        let known: [&[f64]; Q] = runs.map(|r| match r {
+            Some(run) => &run[..len],
+            None => &[],
+        });
+        let [t0, t1, t2, t3, t4, t5] = self.sum_terms().map(|(q, k)| (known[q], k));
+        let (o_n, o_nt, o_nmt) = (
+            known[OPPOSITE[self.q_n]],
+            known[OPPOSITE[self.q_nt]],
+            known[OPPOSITE[self.q_nmt]],
+        );
+        let (f_t, f_mt) = (known[self.q_t], known[self.q_mt]);
+        let (nx, ny) = (self.n[0] as f64, self.n[1] as f64);
+        let (tx, ty) = (self.t[0] as f64, self.t[1] as f64);
+        let un = u.x * nx + u.y * ny;
+        let ut = u.x * tx + u.y * ty;
+        for k in 0..len {
+            // S = Σ_tangential f + 2 Σ_outgoing f, added in the order of `apply` (1·f is f exactly)
+            let s = 0.0
+                + t0.1 * t0.0[k]
+                + t1.1 * t1.0[k]
+                + t2.1 * t2.0[k]
+                + t3.1 * t3.0[k]
+                + t4.1 * t4.0[k]
+                + t5.1 * t5.0[k];
+            let fv = force[k];
+            let f_n = fv.x * nx + fv.y * ny;
+            let f_tan = fv.x * tx + fv.y * ty;
+            let rho = (s - 0.5 * f_n) / (1.0 - un);
+            let (jn, jt) = (rho * un - 0.5 * f_n, rho * ut - 0.5 * f_tan);
+            let half_dt = 0.5 * (f_t[k] - f_mt[k]);
+            w_n[k] = o_n[k] + (2.0 / 3.0) * jn;
+            w_nt[k] = o_nt[k] - half_dt + jn / 6.0 + 0.5 * jt;
+            w_nmt[k] = o_nmt[k] + half_dt + jn / 6.0 - 0.5 * jt;
+        }
+    }
+
     #[inline]
-    fn apply(&self, pdfs: &mut PdfField, i: usize, j: usize, imposed: Imposed, force: Vec2) {
+    fn apply<P: Populations>(
+        &self,
+        pdfs: &mut P,
+        i: usize,
+        j: usize,
+        imposed: Imposed,
+        force: Vec2,
+    ) {
         let f = pdfs.node(i, j);
         let (n, t) = (self.n, self.t);
         let mut s = 0.0;
@@ -123,8 +194,8 @@ impl Frame {
 }
 
 /// Corner rule at node (i, j) with inward normals `n1` (x-edge) and `n2` (y-edge).
-fn corner(
-    pdfs: &mut PdfField,
+fn corner<P: Populations>(
+    pdfs: &mut P,
     lattice: &Lattice,
     i: usize,
     j: usize,
@@ -271,7 +342,38 @@ impl Boundary for ZouHeVelocity {
     }
     fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice) {
         let Some(span) = self.span else { return };
-        for k in span.start..span.end {
+        self.nodes(pdfs, force, lattice, span.start..span.end);
+    }
+    fn row_wise(&self) -> bool {
+        true
+    }
+    fn apply_rows(
+        &self,
+        pdfs: &mut PdfRows<'_>,
+        force: &[Vec2],
+        lattice: &Lattice,
+        rows: std::ops::Range<usize>,
+    ) {
+        let Some(span) = self.span else { return };
+        self.nodes(
+            pdfs,
+            force,
+            lattice,
+            span_in_rows(self.edge, span, lattice, &rows),
+        );
+    }
+}
+
+impl ZouHeVelocity {
+    /// The condition at edge nodes `ks` (a part of the span).
+    fn nodes<P: Populations>(
+        &self,
+        pdfs: &mut P,
+        force: &[Vec2],
+        lattice: &Lattice,
+        ks: std::ops::Range<usize>,
+    ) {
+        for k in ks {
             let (i, j) = self.edge.node(lattice, k);
             let fv = force[lattice.index(i, j)];
             self.frame.apply(
@@ -354,7 +456,38 @@ impl Boundary for ZouHePressure {
     }
     fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice) {
         let Some(span) = self.span else { return };
-        for k in span.start..span.end {
+        self.nodes(pdfs, force, lattice, span.start..span.end);
+    }
+    fn row_wise(&self) -> bool {
+        true
+    }
+    fn apply_rows(
+        &self,
+        pdfs: &mut PdfRows<'_>,
+        force: &[Vec2],
+        lattice: &Lattice,
+        rows: std::ops::Range<usize>,
+    ) {
+        let Some(span) = self.span else { return };
+        self.nodes(
+            pdfs,
+            force,
+            lattice,
+            span_in_rows(self.edge, span, lattice, &rows),
+        );
+    }
+}
+
+impl ZouHePressure {
+    /// The condition at edge nodes `ks` (a part of the span).
+    fn nodes<P: Populations>(
+        &self,
+        pdfs: &mut P,
+        force: &[Vec2],
+        lattice: &Lattice,
+        ks: std::ops::Range<usize>,
+    ) {
+        for k in ks {
             let (i, j) = self.edge.node(lattice, k);
             let fv = force[lattice.index(i, j)];
             self.frame.apply(pdfs, i, j, Imposed::Density(self.rho), fv);
@@ -437,6 +570,43 @@ impl Boundary for ZouHeWall {
     }
     fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice) {
         let Some(span) = self.span else { return };
+        self.nodes(&mut pdfs.rows_mut(), force, lattice, span);
+    }
+    fn row_wise(&self) -> bool {
+        true
+    }
+    fn apply_rows(
+        &self,
+        pdfs: &mut PdfRows<'_>,
+        force: &[Vec2],
+        lattice: &Lattice,
+        rows: std::ops::Range<usize>,
+    ) {
+        let Some(span) = self.span else { return };
+        let ks = span_in_rows(self.edge, span, lattice, &rows);
+        if ks.is_empty() {
+            return;
+        }
+        if self.edge.is_x_normal() {
+            // an x-normal wall owns no corner (the y-normal edges do)
+            let part = EdgeSpan {
+                start: ks.start,
+                end: ks.end,
+                corners: [
+                    span.corners[0] && ks.start == span.start,
+                    span.corners[1] && ks.end == span.end,
+                ],
+            };
+            self.nodes(pdfs, force, lattice, part);
+        } else {
+            self.nodes(pdfs, force, lattice, span);
+        }
+    }
+}
+
+impl ZouHeWall {
+    /// The condition at the nodes of `span` (the whole span or, on an x-normal edge, a part of it).
+    fn nodes(&self, pdfs: &mut PdfRows<'_>, force: &[Vec2], lattice: &Lattice, span: EdgeSpan) {
         let mut start = span.start;
         let mut end = span.end;
         if span.corners[0] {
@@ -449,11 +619,20 @@ impl Boundary for ZouHeWall {
             corner(pdfs, lattice, i, j, self.frame.n, self.velocity, force);
             end -= 1;
         }
-        for k in start..end {
-            let (i, j) = self.edge.node(lattice, k);
-            let fv = force[lattice.index(i, j)];
+        if self.edge.is_x_normal() {
+            for k in start..end {
+                let (i, j) = self.edge.node(lattice, k);
+                let fv = force[lattice.index(i, j)];
+                self.frame
+                    .apply(pdfs, i, j, Imposed::Velocity(self.velocity), fv);
+            }
+        } else if start < end {
+            // the nodes between the corners are consecutive in one row: one run of each population
+            let (i0, j) = self.edge.node(lattice, start);
+            let runs = pdfs.row_runs(j, i0, end - start);
+            let at = lattice.index(i0, j);
             self.frame
-                .apply(pdfs, i, j, Imposed::Velocity(self.velocity), fv);
+                .apply_run(runs, &force[at..at + (end - start)], self.velocity);
         }
     }
 }
