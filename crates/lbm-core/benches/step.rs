@@ -6,6 +6,11 @@
 //! The roofline is an in-place scale of the nine f64 arrays of a 4000 × 2000 population storage
 //! (`PdfField`: the kernel's layout and huge pages), all nine streams at once row by row (the
 //! memory pattern of the AA step: 144 B per node, no write-allocate), reported in Mcell/s.
+//!
+//! Group `open_channel` (the scenes' fluid at N_H = 30: 301 × 31, BGK τ = 1, Guo force, parabolic Zou–He inlet,
+//! pressure outlet, Zou–He walls, one thread): the step alone and the step then the moment pass
+//! (`compute_macroscopic`), what a coupled step asks of the fluid. Run it alone with
+//! `cargo bench -p lbm-core --features parallel --bench step -- open_channel`.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use lbm_core::{
@@ -120,5 +125,40 @@ fn steps(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, roofline, steps);
+fn open_channel(c: &mut Criterion) {
+    use lbm_core::boundary::{Edge, ZouHePressure, ZouHeVelocity, ZouHeWall};
+    let (nx, ny) = (301usize, 31usize);
+    let make = || {
+        let lat = Lattice::channel(nx, ny, false);
+        let mut s = Solver::new(lat, Bgk::new(1.0).unwrap(), Guo)
+            .expect("solver")
+            .with_threads(Threads::Serial);
+        s.add_boundary(Box::new(ZouHeVelocity::parabolic(Edge::West, 0.01, &lat)))
+            .expect("inlet");
+        s.add_boundary(Box::new(ZouHePressure::new(Edge::East, 1.0)))
+            .expect("outlet");
+        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::South)))
+            .expect("wall");
+        s.add_boundary(Box::new(ZouHeWall::no_slip(Edge::North)))
+            .expect("wall");
+        s.set_check_interval(0);
+        s.body_force_mut().fill(Vec2::new(1e-7, 0.0));
+        s
+    };
+    let mut g = c.benchmark_group("open_channel");
+    g.throughput(Throughput::Elements((nx * ny) as u64));
+    let mut s = make();
+    g.bench_function("step", |b| b.iter(|| s.step().expect("step")));
+    let mut s = make();
+    g.bench_function("step_then_moments", |b| {
+        b.iter(|| {
+            s.step().expect("step");
+            s.compute_macroscopic();
+            black_box(s.density()[0])
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, roofline, steps, open_channel);
 criterion_main!(benches);

@@ -142,10 +142,19 @@ impl PdfField {
         &mut self.data[self.base + q * self.array_stride + o]
     }
 
-    /// The whole storage as a window (every storage row), for code written against [`PdfRows`].
-    pub(crate) fn rows_mut(&mut self) -> PdfRows<'_> {
-        let (stride, swapped) = (self.stride, self.swapped);
-        PdfRows::new(self.arrays_mut(), [0; Q], stride, swapped)
+    /// The post-streaming populations f_q of the `len` nodes (i0 …, j) of one row, indexed by q: each a
+    /// contiguous run of one array (the nine populations of a node lie in nine different arrays). Boundary
+    /// conditions on a y-normal edge use it to treat a row of nodes in one loop that vectorises.
+    pub(crate) fn row_runs(&mut self, j: usize, i0: usize, len: usize) -> [&mut [f64]; Q] {
+        let starts: [usize; Q] =
+            std::array::from_fn(|q| self.stream_slot(q, i0 as isize, j as isize).1);
+        let swapped = self.swapped;
+        let mut by_array = self.arrays_mut().map(Some);
+        std::array::from_fn(|q| {
+            let a = if swapped { OPPOSITE[q] } else { q };
+            let arr = by_array[a].take().unwrap_or_default();
+            &mut arr[starts[q]..starts[q] + len]
+        })
     }
 
     /// Whether the next step is an odd step (populations are in the swapped layout).
@@ -272,147 +281,6 @@ impl PdfField {
                     }
                 }
             }
-        }
-    }
-}
-
-/// Access to the post-streaming populations of single nodes, whatever the storage: the whole field
-/// ([`PdfField`]) or a window of its rows handed to a boundary during a fused step ([`PdfRows`]).
-/// Boundary conditions written against this trait run on both (see
-/// [`Boundary::apply_rows`](crate::boundary::Boundary::apply_rows)).
-pub trait Populations {
-    /// Post-streaming population f_q at node (i, j): the value the next collision reads.
-    fn get(&self, q: usize, i: usize, j: usize) -> f64;
-    /// Overwrite the post-streaming population f_q at node (i, j).
-    fn set(&mut self, q: usize, i: usize, j: usize, value: f64);
-    /// The post-collision population f*_q that left node (i, j) during the last step.
-    fn post_collision(&self, q: usize, i: usize, j: usize) -> f64;
-    /// All nine post-streaming populations of node (i, j).
-    #[inline]
-    fn node(&self, i: usize, j: usize) -> [f64; Q] {
-        std::array::from_fn(|q| self.get(q, i, j))
-    }
-    /// Overwrite all nine post-streaming populations of node (i, j).
-    #[inline]
-    fn set_node(&mut self, i: usize, j: usize, f: &[f64; Q]) {
-        for (q, &v) in f.iter().enumerate() {
-            self.set(q, i, j, v);
-        }
-    }
-}
-
-impl Populations for PdfField {
-    #[inline(always)]
-    fn get(&self, q: usize, i: usize, j: usize) -> f64 {
-        PdfField::get(self, q, i, j)
-    }
-    #[inline(always)]
-    fn set(&mut self, q: usize, i: usize, j: usize, value: f64) {
-        PdfField::set(self, q, i, j, value);
-    }
-    #[inline(always)]
-    fn post_collision(&self, q: usize, i: usize, j: usize) -> f64 {
-        PdfField::post_collision(self, q, i, j)
-    }
-}
-
-/// A window of the population storage: for each of the nine arrays a contiguous run of storage rows
-/// (ghost rows included), in the parity the field has after the step that filled them.
-///
-/// [`Solver::step_with_moments`](crate::Solver::step_with_moments) hands one to each boundary for the
-/// rows it finishes while the collide–stream sweep is still running elsewhere: a node's post-streaming
-/// populations are stored in the storage rows `j`, `j + 1` and `j + 2` of its row `j` (the table of the
-/// module docs), so a window of the storage rows around a block of lattice rows holds every population
-/// of those nodes. Reading or writing a population outside the window panics (a solver defect: the
-/// solver only asks a boundary for rows whose populations its window holds).
-pub struct PdfRows<'a> {
-    arrays: [&'a mut [f64]; Q],
-    /// Storage row of each array's first value.
-    first: [usize; Q],
-    stride: usize,
-    swapped: bool,
-}
-
-impl<'a> PdfRows<'a> {
-    /// A window of arrays that start at storage rows `first` (row stride `stride`), in parity `swapped`.
-    pub(crate) fn new(
-        arrays: [&'a mut [f64]; Q],
-        first: [usize; Q],
-        stride: usize,
-        swapped: bool,
-    ) -> Self {
-        Self {
-            arrays,
-            first,
-            stride,
-            swapped,
-        }
-    }
-
-    /// Index in array `a` of node (i, j) of the lattice (ghosts: i, j = −1).
-    #[inline(always)]
-    fn index(&self, a: usize, i: isize, j: isize) -> usize {
-        ((j + 1) as usize - self.first[a]) * self.stride + (X0 as isize + i) as usize
-    }
-
-    #[inline(always)]
-    fn stream_slot(&self, q: usize, i: isize, j: isize) -> (usize, usize) {
-        if self.swapped {
-            let a = OPPOSITE[q];
-            (a, self.index(a, i - C[q][0] as isize, j - C[q][1] as isize))
-        } else {
-            (q, self.index(q, i, j))
-        }
-    }
-
-    /// The post-streaming populations f_q of the `len` nodes (i0 …, j) of one row, indexed by q: each a
-    /// contiguous run of one array (the populations of a node lie in nine different arrays).
-    pub(crate) fn row_runs(&mut self, j: usize, i0: usize, len: usize) -> [&mut [f64]; Q] {
-        let starts: [usize; Q] =
-            std::array::from_fn(|q| self.stream_slot(q, i0 as isize, j as isize).1);
-        let swapped = self.swapped;
-        let mut by_array = self.arrays.each_mut().map(Some);
-        std::array::from_fn(|q| {
-            let a = if swapped { OPPOSITE[q] } else { q };
-            let arr = by_array[a].take().map_or(&mut [][..], |s| &mut **s);
-            &mut arr[starts[q]..starts[q] + len]
-        })
-    }
-
-    /// The nine post-streaming row slices of lattice row `j` (columns 0..nx) as the moment pass reads them.
-    #[inline]
-    pub(crate) fn moment_rows(&self, j: usize, nx: usize) -> [&[f64]; Q] {
-        std::array::from_fn(|k| {
-            let (dj, di) = if self.swapped {
-                (C[k][1] as isize, C[k][0] as isize)
-            } else {
-                (0, 0)
-            };
-            let start = self.index(k, di, j as isize + dj);
-            &self.arrays[k][start..start + nx]
-        })
-    }
-}
-
-impl Populations for PdfRows<'_> {
-    #[inline(always)]
-    fn get(&self, q: usize, i: usize, j: usize) -> f64 {
-        let (a, o) = self.stream_slot(q, i as isize, j as isize);
-        self.arrays[a][o]
-    }
-    #[inline(always)]
-    fn set(&mut self, q: usize, i: usize, j: usize, value: f64) {
-        let (a, o) = self.stream_slot(q, i as isize, j as isize);
-        self.arrays[a][o] = value;
-    }
-    #[inline(always)]
-    fn post_collision(&self, q: usize, i: usize, j: usize) -> f64 {
-        let (i, j) = (i as isize, j as isize);
-        if self.swapped {
-            let a = OPPOSITE[q];
-            self.arrays[a][self.index(a, i, j)]
-        } else {
-            self.arrays[q][self.index(q, i + C[q][0] as isize, j + C[q][1] as isize)]
         }
     }
 }

@@ -77,7 +77,7 @@ pub mod units;
 
 pub use collision::{Bgk, Collision, Rates, Trt};
 pub use error::LbmError;
-pub use field::{PdfField, PdfRows, Populations};
+pub use field::PdfField;
 pub use forcing::{Forcing, Guo, NoForce};
 pub use lattice::Lattice;
 pub use parallel::Threads;

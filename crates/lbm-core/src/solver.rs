@@ -8,7 +8,7 @@ use crate::forcing::Forcing;
 use crate::kernel;
 use crate::simd::{Isa, Simd};
 use crate::team::{MAX_TEAM_SIZE, Team};
-use crate::{Lattice, LbmError, PdfField, PdfRows, Threads, Vec2};
+use crate::{Lattice, LbmError, PdfField, Threads, Vec2};
 use nalgebra::Matrix2;
 use std::sync::Arc;
 
@@ -515,60 +515,19 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
     /// [`LbmError::MachNumber`] if the flow exceeded the Mach limit, when a check runs.
     pub fn step(&mut self) -> Result<(), LbmError> {
         self.prepare_boundaries()?;
-        self.sweep::<false>();
+        let prefetch = self.pdfs.storage_bytes() >= self.prefetch_min_bytes;
+        match (self.pdfs.swapped, prefetch) {
+            (true, true) => self.run_kernel::<true, true>(),
+            (true, false) => self.run_kernel::<true, false>(),
+            (false, true) => self.run_kernel::<false, true>(),
+            (false, false) => self.run_kernel::<false, false>(),
+        }
+        self.pdfs.swapped = !self.pdfs.swapped;
         self.pdfs
             .exchange_periodic(self.lattice.periodic_x, self.lattice.periodic_y);
         for b in &mut self.boundaries {
             b.apply(&mut self.pdfs, &self.force, &self.lattice);
         }
-        self.finish_step()
-    }
-
-    /// One step followed by the moments of its populations: the same populations, ρ and u, bit for bit, as
-    /// [`Solver::step`] then [`Solver::compute_macroscopic`], in one sweep over the populations instead of two.
-    ///
-    /// Each row is finished two rows behind the collide–stream sweep, while its populations are still in
-    /// cache: its boundary nodes ([`Boundary::apply_rows`]), then ρ = Σ f_i and u = (Σ f_i e_i + s F)/ρ. On
-    /// a team ([`Solver::with_team`]) each member finishes the rows of its block; the two rows at each joint of
-    /// the blocks (their sources lie in both) are finished by the caller after the sweep. A lattice with a
-    /// periodic axis (whose ghost exchange comes between the sweep and the boundaries), a boundary that is not
-    /// [`Boundary::row_wise`], or rayon threads (`Threads::Rayon`, feature `parallel`) take the two passes instead.
-    ///
-    /// # Errors
-    /// As [`Solver::step`].
-    pub fn step_with_moments(&mut self) -> Result<(), LbmError> {
-        self.prepare_boundaries()?;
-        let fused = !self.lattice.periodic_x
-            && !self.lattice.periodic_y
-            && self.lattice.ny >= 8
-            && self.boundaries.iter().all(|b| b.row_wise())
-            && (active_team(self.team.as_deref(), self.lattice.ny)
-                .is_some_and(|t| self.lattice.ny >= 4 * t.size())
-                || (active_team(self.team.as_deref(), self.lattice.ny).is_none()
-                    && matches!(self.effective_threads(), Threads::Serial)));
-        if !fused {
-            self.step()?;
-            self.compute_macroscopic();
-            return Ok(());
-        }
-        self.sweep::<true>();
-        self.finish_step()
-    }
-
-    /// The collide–stream kernel of one step (fused: with the rows finished behind it), then the parity flip.
-    fn sweep<const FUSED: bool>(&mut self) {
-        let prefetch = self.pdfs.storage_bytes() >= self.prefetch_min_bytes;
-        match (self.pdfs.swapped, prefetch) {
-            (true, true) => self.run_kernel::<true, true, FUSED>(),
-            (true, false) => self.run_kernel::<true, false, FUSED>(),
-            (false, true) => self.run_kernel::<false, true, FUSED>(),
-            (false, false) => self.run_kernel::<false, false, FUSED>(),
-        }
-        self.pdfs.swapped = !self.pdfs.swapped;
-    }
-
-    /// The step counter and the periodic check after a step.
-    fn finish_step(&mut self) -> Result<(), LbmError> {
         self.step += 1;
         if self.check_interval > 0 && self.step.is_multiple_of(self.check_interval) {
             self.check()?;
@@ -584,12 +543,8 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         Ok(())
     }
 
-    /// The collide–stream sweep. With `FUSED`, each row is finished behind the sweep, two rows back (its
-    /// boundary nodes, then its moments: [`Solver::step_with_moments`]); the rows whose neighbours belong to
-    /// another member of a team are finished by the caller afterwards.
-    fn run_kernel<const ODD: bool, const PREFETCH: bool, const FUSED: bool>(&mut self) {
+    fn run_kernel<const ODD: bool, const PREFETCH: bool>(&mut self) {
         let (nx, ny) = (self.lattice.nx, self.lattice.ny);
-        let lattice = self.lattice;
         let w = self.pdfs.stride();
         // Row of array k used by kernel row j is (j + 1 + dy_k), columns from (1 + dx_k).
         let off = |k: usize| -> (usize, usize) {
@@ -604,11 +559,8 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
         let isa = self.isa;
         let threads = self.effective_threads();
         let team = active_team(self.team.as_deref(), ny);
-        let force = &self.force[..nx * ny];
-        let boundaries = &self.boundaries[..];
-        // the parity after this step, in which the finished rows are read
-        let swapped_after = !ODD;
         let [d0, d1, d2, d3, d4, d5, d6, d7, d8] = self.pdfs.arrays_mut();
+        let force = &self.force;
         macro_rules! call {
             ($r0:expr, $r1:expr, $r2:expr, $r3:expr, $r4:expr, $r5:expr, $r6:expr, $r7:expr, $r8:expr, $fr:expr) => {
                 kernel::row_for::<C, F, ODD, PREFETCH>(
@@ -627,177 +579,103 @@ impl<C: Collision, F: Forcing> Solver<C, F> {
                 )
             };
         }
-        // Finish lattice row j on a window of the storage: its boundary nodes (every row-wise boundary, in the
-        // solver's order), then its moments into ρ and u of the row.
-        let finish = |view: &mut PdfRows<'_>, j: usize, rr: &mut [f64], ur: &mut [Vec2]| {
-            for b in boundaries {
-                b.apply_rows(view, force, &lattice, j..j + 1);
-            }
-            let fr = if F::ENABLED {
-                &force[j * nx..(j + 1) * nx]
-            } else {
-                &force[..0]
-            };
-            let rows = view.moment_rows(j, nx);
-            if swapped_after {
-                kernel::moments_row_for::<F, true>(isa, rows, fr, rr, ur);
-            } else {
-                kernel::moments_row_for::<F, false>(isa, rows, fr, rr, ur);
-            }
-        };
-        // The sweep of one block of kernel rows: arrays from storage rows `lo` (the first block from the south
-        // ghost row, the last to the north one), the block's ρ and u rows when fused.
-        let sweep = |block: &mut SweepBlock<'_>| {
-            let SweepBlock {
-                arrays,
-                lo,
-                rows,
-                rho,
-                u,
-            } = block;
-            let (a, b) = (rows.start, rows.end);
-            // a row is finished here unless a neighbour row belongs to another block
-            let own = |j: usize| (j > a || a == 0) && (j + 1 < b || b == ny);
-            let mut finish_row = |arrays: &mut [&mut [f64]; Q], j: usize| {
-                if own(j) {
-                    let mut view =
-                        PdfRows::new(arrays.each_mut().map(|s| &mut **s), *lo, w, swapped_after);
-                    let (rr, ur) = (
-                        &mut rho[(j - a) * nx..(j - a + 1) * nx],
-                        &mut u[(j - a) * nx..(j - a + 1) * nx],
-                    );
-                    finish(&mut view, j, rr, ur);
-                }
-            };
-            for r in a..b {
-                let at = |k: usize| (r + o[k].0 - lo[k]) * w;
-                let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = &mut *arrays;
-                let fr = &force[r * nx..(r + 1) * nx];
-                call!(
-                    &mut a0[at(0)..at(0) + w],
-                    &mut a1[at(1)..at(1) + w],
-                    &mut a2[at(2)..at(2) + w],
-                    &mut a3[at(3)..at(3) + w],
-                    &mut a4[at(4)..at(4) + w],
-                    &mut a5[at(5)..at(5) + w],
-                    &mut a6[at(6)..at(6) + w],
-                    &mut a7[at(7)..at(7) + w],
-                    &mut a8[at(8)..at(8) + w],
-                    fr
-                );
-                // row r − 2 has every population in place: its sources (rows r − 3 … r − 1) and the interior
-                // nodes its corner rule reads (row r − 1) are swept
-                if FUSED && r >= a + 2 {
-                    finish_row(arrays, r - 2);
-                }
-            }
-            if FUSED {
-                for j in b.saturating_sub(2).max(a)..b {
-                    finish_row(arrays, j);
-                }
+        // the kernel rows of a block: array k's storage from the block's first row (shifted by o[k].0), and
+        // the block's force rows
+        let sweep = |a: &mut [&mut [f64]; Q], force_rows: &[Vec2]| {
+            let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = a;
+            let mut it0 = a0.chunks_mut(w);
+            let mut it1 = a1.chunks_mut(w);
+            let mut it2 = a2.chunks_mut(w);
+            let mut it3 = a3.chunks_mut(w);
+            let mut it4 = a4.chunks_mut(w);
+            let mut it5 = a5.chunks_mut(w);
+            let mut it6 = a6.chunks_mut(w);
+            let mut it7 = a7.chunks_mut(w);
+            let mut it8 = a8.chunks_mut(w);
+            for fr in force_rows.chunks(nx) {
+                let (
+                    Some(r0),
+                    Some(r1),
+                    Some(r2),
+                    Some(r3),
+                    Some(r4),
+                    Some(r5),
+                    Some(r6),
+                    Some(r7),
+                    Some(r8),
+                ) = (
+                    it0.next(),
+                    it1.next(),
+                    it2.next(),
+                    it3.next(),
+                    it4.next(),
+                    it5.next(),
+                    it6.next(),
+                    it7.next(),
+                    it8.next(),
+                )
+                else {
+                    unreachable!("storage has ny + 2 rows")
+                };
+                call!(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr);
             }
         };
-        let mut arrays = [d0, d1, d2, d3, d4, d5, d6, d7, d8];
-        let (rho, u) = if FUSED {
-            (&mut self.rho[..], &mut self.u[..])
-        } else {
-            (&mut [][..], &mut [][..])
+        let mut from_first_row: [&mut [f64]; Q] = {
+            let mut k = 0;
+            [d0, d1, d2, d3, d4, d5, d6, d7, d8].map(|a| {
+                let start = o[k].0 * w;
+                k += 1;
+                a.split_at_mut(start).1
+            })
         };
-        let n = team.map_or(1, Team::size);
-        if team.is_none() && matches!(threads, Threads::Serial) || team.is_some() {
-            let mut parts: [Option<SweepBlock<'_>>; MAX_TEAM_SIZE] = std::array::from_fn(|_| None);
-            let (mut rho, mut u) = (rho, u);
-            let mut lo_prev = [0usize; Q];
+        let force = &force[..nx * ny];
+        if let Some(team) = team {
+            let n = team.size();
+            let mut parts: [Option<KernelBlock<'_>>; MAX_TEAM_SIZE] = std::array::from_fn(|_| None);
+            let mut rest_force = force;
             for (p, part) in parts.iter_mut().take(n).enumerate() {
-                let rows = block_rows(p, n, ny);
-                // array k of block p: storage rows [lo_k, next block's lo_k) (the last block to the end)
-                let hi: [usize; Q] = std::array::from_fn(|k| {
-                    if p + 1 == n {
-                        ny + 2
-                    } else {
-                        rows.end + o[k].0
-                    }
-                });
-                let lo = lo_prev;
-                let block_arrays = std::array::from_fn(|k| {
-                    let (head, tail) =
-                        std::mem::take(&mut arrays[k]).split_at_mut((hi[k] - lo[k]) * w);
-                    arrays[k] = tail;
+                let rows = block_rows(p, n, ny).len();
+                let arrays = from_first_row.each_mut().map(|a| {
+                    let (head, tail) = std::mem::take(a).split_at_mut(rows * w);
+                    *a = tail;
                     head
                 });
-                lo_prev = hi;
-                let len = if FUSED { rows.len() * nx } else { 0 };
-                let (rh, rt) = std::mem::take(&mut rho).split_at_mut(len);
-                let (uh, ut) = std::mem::take(&mut u).split_at_mut(len);
-                (rho, u) = (rt, ut);
-                *part = Some(SweepBlock {
-                    arrays: block_arrays,
-                    lo,
-                    rows,
-                    rho: rh,
-                    u: uh,
-                });
+                let (fh, ft) = rest_force.split_at(rows * nx);
+                rest_force = ft;
+                *part = Some(KernelBlock { arrays, force: fh });
             }
-            match team {
-                Some(team) => team.run_parts(&mut parts[..n], |_, block| {
-                    if let Some(b) = block {
-                        sweep(b);
-                    }
-                }),
-                None => {
-                    if let Some(b) = &mut parts[0] {
-                        sweep(b);
-                    }
+            team.run_parts(&mut parts[..n], |_, block| {
+                if let Some(b) = block {
+                    sweep(&mut b.arrays, b.force);
                 }
-            }
-            if FUSED && n > 1 {
-                // the rows at the joints of the blocks, now that every block is swept
-                let arrays = self.pdfs.arrays_mut();
-                let mut view = PdfRows::new(arrays, [0; Q], w, swapped_after);
-                for p in 1..n {
-                    let joint = block_rows(p, n, ny).start;
-                    for j in [joint - 1, joint] {
-                        let (rr, ur) = (
-                            &mut self.rho[j * nx..(j + 1) * nx],
-                            &mut self.u[j * nx..(j + 1) * nx],
-                        );
-                        finish(&mut view, j, rr, ur);
-                    }
-                }
-            }
+            });
             return;
         }
-        #[cfg(feature = "parallel")]
-        {
-            debug_assert!(!FUSED, "the fused sweep runs serially or on a team");
-            use rayon::prelude::*;
-            let min_rows = (16_384 / nx.max(1)).max(1);
-            let from_first_row: [&mut [f64]; Q] = {
-                let mut k = 0;
-                arrays.map(|a| {
-                    let start = o[k].0 * w;
-                    k += 1;
-                    a.split_at_mut(start).1
-                })
-            };
-            let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = from_first_row;
-            (
-                a0.par_chunks_mut(w).take(ny),
-                a1.par_chunks_mut(w).take(ny),
-                a2.par_chunks_mut(w).take(ny),
-                a3.par_chunks_mut(w).take(ny),
-                a4.par_chunks_mut(w).take(ny),
-                a5.par_chunks_mut(w).take(ny),
-                a6.par_chunks_mut(w).take(ny),
-                a7.par_chunks_mut(w).take(ny),
-                a8.par_chunks_mut(w).take(ny),
-                force.par_chunks(nx),
-            )
-                .into_par_iter()
-                .with_min_len(min_rows)
-                .for_each(|(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr)| {
-                    call!(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr);
-                });
+        match threads {
+            Threads::Serial => sweep(&mut from_first_row, force),
+            #[cfg(feature = "parallel")]
+            Threads::Rayon => {
+                use rayon::prelude::*;
+                let min_rows = (16_384 / nx.max(1)).max(1);
+                let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = from_first_row;
+                (
+                    a0.par_chunks_mut(w).take(ny),
+                    a1.par_chunks_mut(w).take(ny),
+                    a2.par_chunks_mut(w).take(ny),
+                    a3.par_chunks_mut(w).take(ny),
+                    a4.par_chunks_mut(w).take(ny),
+                    a5.par_chunks_mut(w).take(ny),
+                    a6.par_chunks_mut(w).take(ny),
+                    a7.par_chunks_mut(w).take(ny),
+                    a8.par_chunks_mut(w).take(ny),
+                    force.par_chunks(nx),
+                )
+                    .into_par_iter()
+                    .with_min_len(min_rows)
+                    .for_each(|(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr)| {
+                        call!(r0, r1, r2, r3, r4, r5, r6, r7, r8, fr);
+                    });
+            }
         }
     }
 
@@ -1134,15 +1012,11 @@ fn block_rows(p: usize, n: usize, ny: usize) -> std::ops::Range<usize> {
     p * ny / n..(p + 1) * ny / n
 }
 
-/// One block of the collide–stream sweep (one team member's share, or the whole lattice): array k's storage
-/// rows from `lo[k]` (the storage rows its kernel rows use; the first block from the south ghost row, the last
-/// to the north one), its lattice rows, and, for a fused sweep, the ρ and u rows it finishes.
-struct SweepBlock<'a> {
+/// One team member's share of the collide–stream sweep: array k's storage from the block's first row (shifted
+/// by the array's row offset) and the block's force rows.
+struct KernelBlock<'a> {
     arrays: [&'a mut [f64]; Q],
-    lo: [usize; Q],
-    rows: std::ops::Range<usize>,
-    rho: &'a mut [f64],
-    u: &'a mut [Vec2],
+    force: &'a [Vec2],
 }
 
 /// One team member's share of the moment pass: its first row, ρ and u of its rows.

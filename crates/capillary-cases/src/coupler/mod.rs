@@ -26,8 +26,6 @@
 //!    stencils are kept: the next step's advection of explicit membranes interpolates with them.
 //! 5. **`fluid`** — collide and stream with the Guo source and the boundaries, then the macroscopic fields
 //!    (force-shifted velocity): fresh after every step in every scene, for the next step's loads and for output.
-//!    In an open channel they come out of the same sweep ([`lbm_core::Solver::step_with_moments`]: each row's
-//!    boundary nodes and moments are finished two rows behind the collide–stream kernel, bitwise the two passes).
 //! 6. **`kinetics`** — stochastic bond formation and rupture at the new positions (seeded counter-based RNG).
 //! 7. **`probes`** — finiteness of the bodies and the fluid.
 //!
@@ -576,10 +574,10 @@ impl Coupler {
         }
         // 5. fluid
         self.mark(4);
-        // the collide–stream step with the force-shifted moments finished behind it (one sweep)
         self.fluid
-            .step_with_moments()
+            .step()
             .map_err(|e| CasesError::physics("fluid", e))?;
+        self.fluid.compute_macroscopic();
         self.fields_fresh = true;
         if self.verify {
             self.verify_fields_fresh()?;

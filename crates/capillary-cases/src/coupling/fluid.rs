@@ -133,11 +133,6 @@ impl Fluid {
     pub fn step(&mut self) -> Result<(), LbmError> {
         each!(self, s => s.step())
     }
-    /// One step and the moments of its populations in one sweep ([`lbm_core::Solver::step_with_moments`]:
-    /// bitwise [`Fluid::step`] then [`Fluid::compute_macroscopic`]).
-    pub fn step_with_moments(&mut self) -> Result<(), LbmError> {
-        each!(self, s => s.step_with_moments())
-    }
     /// Serialisable state (checkpoints).
     pub fn state(&self) -> SolverState {
         each!(self, s => s.state())

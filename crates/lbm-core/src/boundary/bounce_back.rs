@@ -1,8 +1,8 @@
 //! Halfway bounce-back wall (Ladd 1994, J. Fluid Mech. 271:285; Krüger et al. 2017 §5.3).
 
-use super::{Boundary, BoundaryKind, Edge, EdgeSpan, span_in_rows};
+use super::{Boundary, BoundaryKind, Edge, EdgeSpan};
 use crate::d2q9::{C, OPPOSITE, Q, W};
-use crate::{Lattice, LbmError, PdfField, PdfRows, Populations, Vec2};
+use crate::{Lattice, LbmError, PdfField, Vec2};
 
 /// Halfway bounce-back: a wall half a spacing outside the edge nodes, moving with `u_w`.
 ///
@@ -64,27 +64,7 @@ impl Boundary for BounceBack {
     }
     fn apply(&mut self, pdfs: &mut PdfField, _force: &[Vec2], lattice: &Lattice) {
         let Some(span) = self.span else { return };
-        self.nodes(pdfs, lattice, span.start..span.end);
-    }
-    fn row_wise(&self) -> bool {
-        true
-    }
-    fn apply_rows(
-        &self,
-        pdfs: &mut PdfRows<'_>,
-        _force: &[Vec2],
-        lattice: &Lattice,
-        rows: std::ops::Range<usize>,
-    ) {
-        let Some(span) = self.span else { return };
-        self.nodes(pdfs, lattice, span_in_rows(self.edge, span, lattice, &rows));
-    }
-}
-
-impl BounceBack {
-    /// The condition at edge nodes `ks` (a part of the span).
-    fn nodes<P: Populations>(&self, pdfs: &mut P, lattice: &Lattice, ks: std::ops::Range<usize>) {
-        for k in ks {
+        for k in span.start..span.end {
             let (i, j) = self.edge.node(lattice, k);
             for &q in &self.incoming {
                 let eu = C[q][0] as f64 * self.velocity.x + C[q][1] as f64 * self.velocity.y;

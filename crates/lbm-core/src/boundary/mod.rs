@@ -43,7 +43,7 @@ pub use bounce_back::BounceBack;
 pub use convective::ConvectiveOutflow;
 pub use zou_he::{BGK_ZOU_HE_TAU_MIN, ZouHePressure, ZouHeVelocity, ZouHeWall};
 
-use crate::{Lattice, LbmError, PdfField, PdfRows, Vec2};
+use crate::{Lattice, LbmError, PdfField, Vec2};
 
 /// One of the four edges of the lattice.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -166,44 +166,6 @@ pub trait Boundary: std::any::Any + Send + Sync {
     /// Overwrite the unknown post-streaming populations at its nodes. `force` is the body-force
     /// density field (index `j·nx + i`), used for the force-corrected momentum constraint.
     fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice);
-    /// Whether [`Boundary::apply_rows`] is implemented: the condition at a node reads and writes only that
-    /// node's post-streaming populations, the post-collision populations that left it and the populations of
-    /// interior (non-edge) nodes within one row of it, and keeps no state between calls. Then
-    /// [`Solver::step_with_moments`](crate::Solver::step_with_moments) applies it row by row behind the
-    /// collide–stream sweep, in one pass with the moments. `false` (the default): that call falls back to
-    /// [`Solver::step`](crate::Solver::step) and [`Solver::compute_macroscopic`](crate::Solver::compute_macroscopic).
-    fn row_wise(&self) -> bool {
-        false
-    }
-    /// [`Boundary::apply`] restricted to the nodes of its span in lattice rows `rows`, on a window of the
-    /// storage that holds those nodes' populations (and those of their interior neighbours). Called only when
-    /// [`Boundary::row_wise`] is `true`; applying it to every row once, in any order, must give what
-    /// [`Boundary::apply`] gives, bit for bit. The default does nothing.
-    fn apply_rows(
-        &self,
-        pdfs: &mut PdfRows<'_>,
-        force: &[Vec2],
-        lattice: &Lattice,
-        rows: std::ops::Range<usize>,
-    ) {
-        let _ = (pdfs, force, lattice, rows);
-    }
-}
-
-/// The indices `k` along `edge` of the nodes of `span` that lie in lattice rows `rows`.
-pub(crate) fn span_in_rows(
-    edge: Edge,
-    span: EdgeSpan,
-    lattice: &Lattice,
-    rows: &std::ops::Range<usize>,
-) -> std::ops::Range<usize> {
-    if edge.is_x_normal() {
-        span.start.max(rows.start)..span.end.min(rows.end).max(span.start.max(rows.start))
-    } else if rows.contains(&edge.node(lattice, 0).1) {
-        span.start..span.end
-    } else {
-        span.start..span.start
-    }
 }
 
 /// Check a prescribed velocity profile has one entry per edge node.

@@ -41,9 +41,8 @@ use super::{Boundary, BoundaryKind, Edge, EdgeSpan, check_profile_len};
 /// TRT (Λ = 3/16, odd rate ω⁻ far from 2) the same channels run at τ = 0.505–0.52. 0.565 is the
 /// smallest τ measured stable; the refusal bound is that value.
 pub const BGK_ZOU_HE_TAU_MIN: f64 = 0.565;
-use super::span_in_rows;
 use crate::d2q9::{C, OPPOSITE, Q, W};
-use crate::{Lattice, LbmError, PdfField, PdfRows, Populations, Vec2};
+use crate::{Lattice, LbmError, PdfField, Vec2};
 
 fn dir(e: [i32; 2]) -> usize {
     C.iter().position(|c| *c == e).expect("a D2Q9 velocity")
@@ -146,14 +145,7 @@ impl Frame {
     }
 
     #[inline]
-    fn apply<P: Populations>(
-        &self,
-        pdfs: &mut P,
-        i: usize,
-        j: usize,
-        imposed: Imposed,
-        force: Vec2,
-    ) {
+    fn apply(&self, pdfs: &mut PdfField, i: usize, j: usize, imposed: Imposed, force: Vec2) {
         let f = pdfs.node(i, j);
         let (n, t) = (self.n, self.t);
         let mut s = 0.0;
@@ -194,8 +186,8 @@ impl Frame {
 }
 
 /// Corner rule at node (i, j) with inward normals `n1` (x-edge) and `n2` (y-edge).
-fn corner<P: Populations>(
-    pdfs: &mut P,
+fn corner(
+    pdfs: &mut PdfField,
     lattice: &Lattice,
     i: usize,
     j: usize,
@@ -342,38 +334,7 @@ impl Boundary for ZouHeVelocity {
     }
     fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice) {
         let Some(span) = self.span else { return };
-        self.nodes(pdfs, force, lattice, span.start..span.end);
-    }
-    fn row_wise(&self) -> bool {
-        true
-    }
-    fn apply_rows(
-        &self,
-        pdfs: &mut PdfRows<'_>,
-        force: &[Vec2],
-        lattice: &Lattice,
-        rows: std::ops::Range<usize>,
-    ) {
-        let Some(span) = self.span else { return };
-        self.nodes(
-            pdfs,
-            force,
-            lattice,
-            span_in_rows(self.edge, span, lattice, &rows),
-        );
-    }
-}
-
-impl ZouHeVelocity {
-    /// The condition at edge nodes `ks` (a part of the span).
-    fn nodes<P: Populations>(
-        &self,
-        pdfs: &mut P,
-        force: &[Vec2],
-        lattice: &Lattice,
-        ks: std::ops::Range<usize>,
-    ) {
-        for k in ks {
+        for k in span.start..span.end {
             let (i, j) = self.edge.node(lattice, k);
             let fv = force[lattice.index(i, j)];
             self.frame.apply(
@@ -456,38 +417,7 @@ impl Boundary for ZouHePressure {
     }
     fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice) {
         let Some(span) = self.span else { return };
-        self.nodes(pdfs, force, lattice, span.start..span.end);
-    }
-    fn row_wise(&self) -> bool {
-        true
-    }
-    fn apply_rows(
-        &self,
-        pdfs: &mut PdfRows<'_>,
-        force: &[Vec2],
-        lattice: &Lattice,
-        rows: std::ops::Range<usize>,
-    ) {
-        let Some(span) = self.span else { return };
-        self.nodes(
-            pdfs,
-            force,
-            lattice,
-            span_in_rows(self.edge, span, lattice, &rows),
-        );
-    }
-}
-
-impl ZouHePressure {
-    /// The condition at edge nodes `ks` (a part of the span).
-    fn nodes<P: Populations>(
-        &self,
-        pdfs: &mut P,
-        force: &[Vec2],
-        lattice: &Lattice,
-        ks: std::ops::Range<usize>,
-    ) {
-        for k in ks {
+        for k in span.start..span.end {
             let (i, j) = self.edge.node(lattice, k);
             let fv = force[lattice.index(i, j)];
             self.frame.apply(pdfs, i, j, Imposed::Density(self.rho), fv);
@@ -570,43 +500,6 @@ impl Boundary for ZouHeWall {
     }
     fn apply(&mut self, pdfs: &mut PdfField, force: &[Vec2], lattice: &Lattice) {
         let Some(span) = self.span else { return };
-        self.nodes(&mut pdfs.rows_mut(), force, lattice, span);
-    }
-    fn row_wise(&self) -> bool {
-        true
-    }
-    fn apply_rows(
-        &self,
-        pdfs: &mut PdfRows<'_>,
-        force: &[Vec2],
-        lattice: &Lattice,
-        rows: std::ops::Range<usize>,
-    ) {
-        let Some(span) = self.span else { return };
-        let ks = span_in_rows(self.edge, span, lattice, &rows);
-        if ks.is_empty() {
-            return;
-        }
-        if self.edge.is_x_normal() {
-            // an x-normal wall owns no corner (the y-normal edges do)
-            let part = EdgeSpan {
-                start: ks.start,
-                end: ks.end,
-                corners: [
-                    span.corners[0] && ks.start == span.start,
-                    span.corners[1] && ks.end == span.end,
-                ],
-            };
-            self.nodes(pdfs, force, lattice, part);
-        } else {
-            self.nodes(pdfs, force, lattice, span);
-        }
-    }
-}
-
-impl ZouHeWall {
-    /// The condition at the nodes of `span` (the whole span or, on an x-normal edge, a part of it).
-    fn nodes(&self, pdfs: &mut PdfRows<'_>, force: &[Vec2], lattice: &Lattice, span: EdgeSpan) {
         let mut start = span.start;
         let mut end = span.end;
         if span.corners[0] {
@@ -633,6 +526,76 @@ impl ZouHeWall {
             let at = lattice.index(i0, j);
             self.frame
                 .apply_run(runs, &force[at..at + (end - start)], self.velocity);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Populations, ghosts included, from a fixed pseudo-random sequence near the rest weights.
+    fn filled(lattice: &Lattice, swapped: bool) -> PdfField {
+        let mut pdfs = PdfField::new(lattice);
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        for (q, a) in pdfs.arrays_mut().into_iter().enumerate() {
+            for v in a.iter_mut() {
+                state = state
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                *v = W[q] * (1.0 + 0.1 * ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5));
+            }
+        }
+        pdfs.swapped = swapped;
+        pdfs
+    }
+
+    /// The wall's row of nodes between the corners, applied as one run, equals the node-by-node rule bit for bit,
+    /// on both y-normal edges, in both parities of the storage, with a body force and a moving wall.
+    #[test]
+    fn a_wall_row_as_one_run_equals_the_node_rule_bitwise() {
+        let lattice = Lattice::channel(37, 9, false);
+        let force: Vec<Vec2> = (0..lattice.len())
+            .map(|k| {
+                Vec2::new(
+                    1e-4 * ((k % 7) as f64 - 3.0),
+                    -2e-4 * ((k % 5) as f64 - 2.0),
+                )
+            })
+            .collect();
+        for edge in [Edge::South, Edge::North] {
+            for swapped in [false, true] {
+                let velocity = Vec2::new(0.03, 0.0);
+                let mut wall = ZouHeWall::new(edge, velocity);
+                let span = EdgeSpan {
+                    start: 0,
+                    end: lattice.nx,
+                    corners: [true, true],
+                };
+                wall.rebuild(&lattice, span).unwrap();
+                let mut run = filled(&lattice, swapped);
+                let before = run.clone();
+                wall.apply(&mut run, &force, &lattice);
+                let mut nodes = filled(&lattice, swapped);
+                for k in [0, lattice.nx - 1] {
+                    let (i, j) = edge.node(&lattice, k);
+                    corner(&mut nodes, &lattice, i, j, wall.frame.n, velocity, &force);
+                }
+                for k in 1..lattice.nx - 1 {
+                    let (i, j) = edge.node(&lattice, k);
+                    let fv = force[lattice.index(i, j)];
+                    wall.frame
+                        .apply(&mut nodes, i, j, Imposed::Velocity(velocity), fv);
+                }
+                assert!(
+                    run != before,
+                    "the wall changed nothing ({edge:?}, swapped {swapped})"
+                );
+                assert!(
+                    run == nodes,
+                    "{edge:?} wall, swapped {swapped}: the row run differs from the node-by-node rule"
+                );
+            }
         }
     }
 }
