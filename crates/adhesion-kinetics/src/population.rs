@@ -4,7 +4,7 @@ use crate::error::{AdhesionError, non_negative, positive};
 use crate::events::{BondEvent, EventKind, StepReport};
 use crate::ligand::Ligand;
 use crate::rate_law::{RateLaw, step_probability};
-use crate::rng::{CounterRng, PATTERN_STREAM_BASE};
+use crate::rng::{CachedBlock, CounterRng, PATTERN_STREAM_BASE};
 use crate::spring::BondSpring;
 use crate::substrate::Substrate;
 use crate::{Pt2, Vec2};
@@ -143,6 +143,9 @@ pub struct BondPopulation<R> {
     // Scratch, reused every step (capacity = number of ligands): pending transitions and the step's events.
     pending: Vec<(usize, Transition)>,
     events: Vec<BondEvent>,
+    // The last random block of each ligand's stream (a block serves 8 steps; the draws are those of
+    // `CounterRng::uniform` whatever it holds).
+    rng_cache: Vec<CachedBlock>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -215,6 +218,7 @@ impl<R: RateLaw> BondPopulation<R> {
             },
             n_bound: 0,
             pending: Vec::with_capacity(n),
+            rng_cache: vec![None; n],
             events: Vec::with_capacity(n),
         })
     }
@@ -532,7 +536,7 @@ impl<R: RateLaw> BondPopulation<R> {
                         let stretch = self.spring.stretch(y);
                         let k = law.k_on(stretch, sigma);
                         let p = checked_probability("k_on", k, dt, limit, l.id, stretch)?;
-                        if p > 0.0 && rng.uniform(l.id, step) < p {
+                        if p > 0.0 && rng.uniform_cached(&mut self.rng_cache[i], l.id, step) < p {
                             self.pending.push((i, Transition::Form(w)));
                         }
                     }
@@ -548,7 +552,7 @@ impl<R: RateLaw> BondPopulation<R> {
                     let stretch = self.spring.stretch(y);
                     let k = law.k_off(stretch, sigma);
                     let p = checked_probability("k_off", k, dt, limit, l.id, stretch)?;
-                    if p > 0.0 && rng.uniform(l.id, step) < p {
+                    if p > 0.0 && rng.uniform_cached(&mut self.rng_cache[i], l.id, step) < p {
                         self.pending.push((i, Transition::Break));
                     }
                 }

@@ -132,7 +132,45 @@ impl CounterRng {
     pub fn uniform(&self, stream: u64, step: u64) -> f64 {
         unit_interval(self.word(stream, step))
     }
+
+    /// [`CounterRng::uniform`] through a one-block cache: one ChaCha8 block serves 8 consecutive steps of a
+    /// stream, so a ligand drawing once per step computes one block every 8 steps instead of every step. The
+    /// cache is keyed by the generator's key, the stream and the block index, so the value is
+    /// [`CounterRng::uniform`]'s whatever the cache held.
+    #[inline]
+    pub(crate) fn uniform_cached(&self, cache: &mut CachedBlock, stream: u64, step: u64) -> f64 {
+        let words_per_block = (16 / WORDS_PER_STEP) as u64;
+        let block = step / words_per_block;
+        let words = match cache {
+            Some(c) if c.key == self.key && c.stream == stream && c.block == block => &c.words,
+            _ => {
+                let words = self.block(stream, block);
+                &cache
+                    .insert(BlockEntry {
+                        key: self.key,
+                        stream,
+                        block,
+                        words,
+                    })
+                    .words
+            }
+        };
+        let i = (step % words_per_block) as usize * WORDS_PER_STEP as usize;
+        unit_interval(u64::from(words[i]) | (u64::from(words[i + 1]) << 32))
+    }
 }
+
+/// The last ChaCha8 block one stream drew ([`CounterRng::uniform_cached`]).
+#[derive(Clone, Debug)]
+pub(crate) struct BlockEntry {
+    key: [u32; 8],
+    stream: u64,
+    block: u64,
+    words: [u32; 16],
+}
+
+/// A cache slot of [`CounterRng::uniform_cached`] (empty: `None`).
+pub(crate) type CachedBlock = Option<BlockEntry>;
 
 #[cfg(test)]
 mod tests {
@@ -145,6 +183,38 @@ mod tests {
         6019739031913071421,
         11352947354031309824,
     ];
+
+    /// The cached draw equals the uncached one for any order of streams, steps and generators through one slot.
+    #[test]
+    fn cached_uniform_equals_uniform() {
+        let (a, b) = (CounterRng::new(42), CounterRng::new(43));
+        let mut slot: CachedBlock = None;
+        let mut hits = 0;
+        let mut state = 7u64;
+        for n in 0..2000u64 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            // mostly consecutive steps of one stream (the kinetics' pattern), sometimes a jump, a new stream or seed
+            let (rng, stream, step) = match state >> 60 {
+                0 => (&b, 3, n),
+                1 => (&a, 9, n),
+                2 => (&a, 3, n.saturating_sub(40)),
+                _ => (&a, 3, n),
+            };
+            let before = slot.as_ref().map(|e| (e.key, e.stream, e.block));
+            let v = rng.uniform_cached(&mut slot, stream, step);
+            if before == slot.as_ref().map(|e| (e.key, e.stream, e.block)) {
+                hits += 1;
+            }
+            assert_eq!(
+                v.to_bits(),
+                rng.uniform(stream, step).to_bits(),
+                "draw {n}: stream {stream}, step {step}"
+            );
+        }
+        assert!(hits > 1000, "the cache served only {hits} of 2000 draws");
+    }
 
     #[test]
     fn chacha8_seed42_stream7_matches_pinned_golden_values() {
