@@ -192,7 +192,8 @@ impl ChannelBuilder {
     }
 
     /// A team of threads for the coupled step ([`lbm_core::Team`]): the fluid's rows and the immersed boundary's
-    /// coupling pass are split over its members (bitwise the results of one thread). None (default): one thread, or the [`ChannelBuilder::threads`] choice.
+    /// coupling pass are split over its members (bitwise the results of one thread). None (default): one thread,
+    /// or the [`ChannelBuilder::threads`] choice.
     #[must_use]
     pub fn team(mut self, team: Option<std::sync::Arc<lbm_core::Team>>) -> Self {
         self.team = team;
